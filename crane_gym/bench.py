@@ -1,0 +1,65 @@
+"""Speed figures (``crane-gym bench``): best of ``repeat`` timings, printed, never asserted."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from crane_gym.params import CraneParams
+from crane_gym.stability import StabilityModel, Straight, max_payload
+
+
+def _best(fn: Callable[[], Any], number: int, repeat: int) -> float:
+    """Seconds per call, best of ``repeat`` runs of ``number`` calls."""
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / number)
+    return best
+
+
+def _bench_margin(model: StabilityModel, states: int, repeat: int) -> dict[str, float]:
+    rng = np.random.default_rng(0)
+    alpha, beta = rng.uniform(0, 1.4, states), rng.uniform(-np.pi, np.pi, states)
+    m_p, phi, theta = rng.uniform(0, 3, states), rng.uniform(-0.3, 0.3, states), rng.uniform(-0.3, 0.3, states)
+    one = (float(alpha[0]), float(beta[0]), float(m_p[0]), float(phi[0]), float(theta[0]))
+    return {
+        "scalar_us": 1e6 * _best(lambda: model.margin_scalar(*one), 20_000, repeat),
+        "numpy_one_state_us": 1e6 * _best(lambda: model.margin(*one), 2_000, repeat),
+        "batched_us_per_state": 1e6 * _best(lambda: model.margin(alpha, beta, m_p, phi, theta), 5, repeat) / states,
+    }
+
+
+def bench_stability(states: int, repeat: int) -> dict[str, Any]:
+    """Margin cost: one state in plain floats, one state through numpy, a batch."""
+    out: dict[str, Any] = {"states": states}
+    for pendulum in ("single", "double"):
+        out[pendulum] = _bench_margin(StabilityModel(CraneParams(pendulum=pendulum)), states, repeat)
+    model = StabilityModel(CraneParams())
+    betas = np.radians(np.arange(0.0, 360.0, 1.0))
+    out["max_payload_chart_360_ms"] = 1e3 * _best(lambda: max_payload(model, 0.5, betas, Straight(1.0)), 3, repeat)
+    return out
+
+
+def run(target: str, states: int, repeat: int) -> dict[str, Any]:
+    if states < 1 or repeat < 1:
+        raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
+    if target == "stability":
+        return bench_stability(states, repeat)
+    raise ValueError(f"unknown bench target {target!r}")
+
+
+def format_results(results: dict[str, Any]) -> str:
+    lines = []
+    for key, value in results.items():
+        if isinstance(value, dict):
+            lines += [f"{key}:"] + [f"  {k:24s} {v:10.3f}" for k, v in value.items()]
+        else:
+            lines.append(f"{key:26s} {value:10.3f}" if isinstance(value, float) else f"{key:26s} {value}")
+    return "\n".join(lines)

@@ -1,0 +1,221 @@
+"""``crane-gym`` command line: parse, call the library, print.
+
+Degrees at the command line, radians inside (except ``--steer`` [rad] and ``--rate``
+[rad/s], as named). Bad arguments exit with code 2 and a one-line message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from crane_gym.params import PENDULUMS, CraneParams
+from crane_gym.stability import StabilityModel, make_motion, max_payload, worst_beta_max_payload
+from crane_gym.stability.geometry import AXIS_NAMES
+from crane_gym.stability.load_chart import KINDS, ChartSpec, CurveSpec, load_chart_specs
+from crane_gym.stability.pseudo_dynamic import MOTIONS
+
+DEFAULT_CHART_CONFIG = Path("configs/charts/thesis.yaml")
+
+
+class CliError(Exception):
+    """A bad argument: reported in one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line instead of usage + message
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _crane(args: argparse.Namespace) -> CraneParams:
+    params = CraneParams.from_yaml(args.crane) if args.crane else CraneParams()
+    return params.replace(pendulum=args.pendulum) if args.pendulum else params
+
+
+def _angle(value: float, name: str, lo: float = -math.inf, hi: float = math.inf) -> float:
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise CliError(f"{name}: must be finite and within [{lo:g}, {hi:g}] deg, got {value}")
+    return math.radians(value)
+
+
+def _print(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
+    print(json.dumps(data) if args.json else text)
+
+
+def cmd_margin(args: argparse.Namespace) -> None:
+    if not (math.isfinite(args.payload) and args.payload >= 0.0):
+        raise CliError(f"--payload: must be a non-negative mass in kg, got {args.payload}")
+    alpha, beta = _angle(args.alpha, "--alpha", 0.0, 90.0), _angle(args.beta, "--beta")
+    swing = [_angle(getattr(args, k), f"--{k}", -89.0, 89.0) for k in ("phi", "theta", "phi2", "theta2")]
+    model = StabilityModel(
+        _crane(args),
+        _angle(args.slope_pitch, "--slope-pitch", -45, 45),
+        _angle(args.slope_roll, "--slope-roll", -45, 45),
+    )
+    res = model.margin(alpha, beta, args.payload, *swing)
+    k = int(res.critical_axis)
+    data = {
+        "margin_deg": math.degrees(float(res.margin)),
+        "axis_angles_deg": [math.degrees(float(a)) for a in res.axis_angles],
+        "critical_axis": k,
+        "axis_names": list(AXIS_NAMES),
+        "critical_axis_name": AXIS_NAMES[k],
+    }
+    state = "stable" if data["margin_deg"] > 0 else "TIPS"
+    _print(args, data, f"margin {data['margin_deg']:.2f} deg ({state}); critical axis {k} ({AXIS_NAMES[k]})")
+
+
+def cmd_max_payload(args: argparse.Namespace) -> None:
+    motion = make_motion(args.motion, args.accel, args.speed, args.steer, args.rate)
+    model = StabilityModel(_crane(args))
+    alpha = _angle(args.alpha, "--alpha", 0.0, 90.0)
+    if args.worst_beta:
+        res = worst_beta_max_payload(model, alpha, motion)
+    elif args.beta is None:
+        raise CliError("--beta: required unless --worst-beta is given")
+    else:
+        res = max_payload(model, alpha, _angle(args.beta, "--beta"), motion)
+    k = int(res.critical_axis)
+    data = {
+        "max_payload_kg": float(res.max_payload_kg),
+        "swing_rad": {"phi": float(res.phi), "theta": float(res.theta)},
+        "capped": bool(res.capped),
+        "critical_axis": k,
+        "critical_axis_name": AXIS_NAMES[k],
+        "alpha_deg": args.alpha,
+        "beta_deg": math.degrees(float(res.beta)),
+        "motion": args.motion,
+        "pendulum": model.params.pendulum,
+    }
+    cap = " (cap: the crane never tips)" if data["capped"] else ""
+    text = f"max payload {data['max_payload_kg']:.3f} kg{cap}; tips about axis {k} ({AXIS_NAMES[k]}); swing phi {data['swing_rad']['phi']:.4f} rad, theta {data['swing_rad']['theta']:.4f} rad"
+    _print(args, data, text)
+
+
+def _parse_case(text: str) -> tuple[str, dict[str, float]]:
+    """'circular:speed=2,steer=0.2' -> ('circular', {'speed': 2.0, 'steer': 0.2})."""
+    name, _, rest = text.partition(":")
+    values = {}
+    for item in filter(None, rest.split(",")):
+        key, sep, value = item.partition("=")
+        try:
+            values[key.strip()] = float(value)
+        except ValueError:
+            raise CliError(f"--case {text!r}: expected motion[:key=value,...]") from None
+        if not sep:
+            raise CliError(f"--case {text!r}: expected motion[:key=value,...]")
+    return name, values
+
+
+def cmd_chart(args: argparse.Namespace) -> None:
+    from crane_gym.reports import write_chart
+
+    curves = []
+    for case in args.case:
+        name, values = _parse_case(case)
+        motion = make_motion(name, **values)
+        if args.kind == "polar":
+            curves += [CurveSpec(f"{case}, alpha {a:g}°", motion, alpha_deg=a) for a in args.alpha]
+        else:
+            curves.append(CurveSpec(case, motion, beta_deg=args.beta))
+    pendulum = _crane(args).pendulum
+    spec = ChartSpec(
+        Path(args.out).stem, args.kind, args.title or Path(args.out).stem, pendulum, tuple(curves), args.max_kg
+    )
+    out = write_chart(_crane(args), spec, Path(args.out), footer="crane-gym chart " + " ".join(sys.argv[2:]))
+    print(f"wrote {out}")
+
+
+def cmd_charts(args: argparse.Namespace) -> None:
+    from crane_gym.reports import write_all_charts
+
+    specs = load_chart_specs(args.config)
+    for path in write_all_charts(_crane(args), specs, Path(args.out_dir), Path(args.config)):
+        print(f"wrote {path}")
+
+
+def cmd_bench(args: argparse.Namespace) -> None:
+    from crane_gym import bench
+
+    results = bench.run(args.target, states=args.states, repeat=args.repeat)
+    print(json.dumps(results) if args.json else bench.format_results(results))
+
+
+def _add_crane_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--crane", metavar="FILE.yaml", help="crane parameters (default: the lab apparatus)")
+    p.add_argument("--pendulum", choices=PENDULUMS, help="override the crane file's pendulum")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="crane-gym", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("margin", help="static force-angle margin of one configuration")
+    p.add_argument("--alpha", type=float, required=True, help="luff angle [deg]")
+    p.add_argument("--beta", type=float, required=True, help="slew angle [deg], 0 = front, 90 = left")
+    p.add_argument("--payload", type=float, required=True, help="payload mass [kg]")
+    for k, what in (("phi", "longitudinal swing"), ("theta", "lateral swing")):
+        p.add_argument(f"--{k}", type=float, default=0.0, help=f"{what} of the (upper) cable [deg]")
+        p.add_argument(f"--{k}2", type=float, default=0.0, help=f"{what} of the lower segment, double pendulum [deg]")
+    p.add_argument("--slope-pitch", type=float, default=0.0, help="ground slope, front up [deg]")
+    p.add_argument("--slope-roll", type=float, default=0.0, help="ground slope, left side up [deg]")
+    _add_crane_args(p)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_margin)
+
+    p = sub.add_parser("max-payload", help="maximum payload, static or pseudo-dynamic")
+    p.add_argument("--alpha", type=float, required=True, help="luff angle [deg]")
+    p.add_argument("--beta", type=float, help="slew angle [deg]")
+    p.add_argument("--worst-beta", action="store_true", help="worst of beta = 0, 90, 270 deg")
+    p.add_argument("--motion", choices=MOTIONS, default="static")
+    p.add_argument("--accel", type=float, help="straight: bang-coast-bang acceleration [m/s^2]")
+    p.add_argument("--speed", type=float, help="circular: speed [m/s]")
+    p.add_argument("--steer", type=float, help="circular: steering angle [rad] (default gamma_max)")
+    p.add_argument("--rate", type=float, help="slew rate, or luffing rate magnitude [rad/s]")
+    _add_crane_args(p)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_max_payload)
+
+    p = sub.add_parser("chart", help="one load chart from command-line cases")
+    p.add_argument("--kind", choices=KINDS, default="polar", help="polar: over beta; alpha: over luff angle")
+    p.add_argument("--alpha", type=float, nargs="+", default=[0.0], help="polar: luff angle(s) [deg]")
+    p.add_argument("--beta", type=float, help="alpha charts: slew angle [deg] (default: worst of 0/90/270)")
+    p.add_argument("--case", action="append", required=True, help="motion[:key=value,...], e.g. circular:speed=2")
+    p.add_argument("--max-kg", type=float, default=10.0, help="payload axis limit [kg]")
+    p.add_argument("--title")
+    p.add_argument("--out", required=True, metavar="FILE.png")
+    _add_crane_args(p)
+    p.set_defaults(func=cmd_chart)
+
+    p = sub.add_parser("charts", help="every chart of a config (regenerates results/charts)")
+    p.add_argument("--config", default=str(DEFAULT_CHART_CONFIG))
+    p.add_argument("--out-dir", default="results/charts")
+    _add_crane_args(p)
+    p.set_defaults(func=cmd_charts)
+
+    p = sub.add_parser("bench", help="speed figures")
+    p.add_argument("target", choices=("stability",))
+    p.add_argument("--states", type=int, default=10_000, help="batch size")
+    p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.func(args)
+    except (CliError, ValueError) as exc:
+        print(f"crane-gym {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

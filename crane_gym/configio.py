@@ -1,0 +1,67 @@
+"""Reading YAML configs into typed objects: ``yaml.safe_load``, unknown keys rejected.
+
+Every error is a :class:`ConfigError` that names the offending field, so a typo in a
+config file fails loudly instead of silently falling back to a default.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A config or parameter value is invalid; ``field`` names it."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(f"{field}: {message}")
+        self.field = field
+
+
+def load_mapping(path: str | Path) -> dict[str, Any]:
+    """Read a YAML file whose top level must be a mapping."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(str(path), f"cannot read config file ({exc.strerror})") from exc
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(str(path), f"not valid YAML ({exc})") from exc
+    if not isinstance(data, Mapping):
+        raise ConfigError(str(path), "the top level must be a mapping of keys to values")
+    return dict(data)
+
+
+def reject_unknown(data: Mapping[str, Any], allowed: Iterable[str], where: str) -> None:
+    """Raise if ``data`` has keys outside ``allowed``."""
+    allowed = set(allowed)
+    unknown = sorted(str(k) for k in data if k not in allowed)
+    if unknown:
+        raise ConfigError(
+            f"{where}.{unknown[0]}" if where else unknown[0],
+            f"unknown key (allowed: {', '.join(sorted(allowed))})",
+        )
+
+
+def as_float(value: Any, field: str) -> float:
+    """A finite real number (bools and strings are rejected, not coerced)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(field, f"expected a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(field, f"must be finite, got {value}")
+    return value
+
+
+def as_choice(value: Any, field: str, choices: Iterable[str]) -> str:
+    """One of a fixed set of strings."""
+    choices = tuple(choices)
+    if value not in choices:
+        raise ConfigError(field, f"expected one of {', '.join(choices)}, got {value!r}")
+    return value

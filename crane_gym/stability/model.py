@@ -1,0 +1,108 @@
+"""The analytic stability model of one crane: geometry, D'Alembert wrench, margin."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+
+from crane_gym.params import CraneParams
+from crane_gym.stability.geometry import (
+    AXIS_NAMES,
+    Configuration,
+    Vec3,
+    body_masses,
+    configuration,
+    gravity_vector,
+    support_polygon,
+)
+from crane_gym.stability.margin import MarginResult, axis_angles, reduce_angles, tip_over_axes
+from crane_gym.stability.wrench import net_wrench
+
+
+class StabilityModel:
+    """Force-angle margin of a crane's state (model doc, sections 2-3).
+
+    ``margin`` takes numpy inputs (any broadcastable shapes) and checks them;
+    ``margin_scalar`` is the plain-float fast path for one state (a few microseconds).
+    Angles in radians, masses in kg, accelerations in m/s^2 in the cart frame.
+
+    >>> from crane_gym import CraneParams
+    >>> model = StabilityModel(CraneParams())
+    >>> round(math.degrees(model.margin_scalar(alpha=0.0, beta=math.pi / 2, m_p=1.0)), 2)
+    7.28
+    """
+
+    axis_names: tuple[str, ...] = AXIS_NAMES
+
+    def __init__(self, params: CraneParams, slope_pitch: float = 0.0, slope_roll: float = 0.0) -> None:
+        self.params = params
+        self.support = support_polygon(params)
+        self.axes = tip_over_axes(self.support)
+        self.gravity = gravity_vector(params, slope_pitch, slope_roll)
+
+    def configuration(
+        self,
+        alpha: Any,
+        beta: Any,
+        phi: Any = 0.0,
+        theta: Any = 0.0,
+        phi2: Any = 0.0,
+        theta2: Any = 0.0,
+        xp: ModuleType = np,
+    ) -> Configuration:
+        return configuration(self.params, alpha, beta, phi, theta, phi2, theta2, xp)
+
+    def evaluate(
+        self, config: Configuration, m_p: Any, accelerations: Sequence[Vec3] | None = None, xp: ModuleType = np
+    ) -> MarginResult:
+        """Margin of a configuration carrying payload ``m_p`` with the bodies
+        accelerating by ``accelerations`` (D'Alembert; ``None``: at rest)."""
+        masses = body_masses(self.params, m_p)
+        p_c, f_r, n_r = net_wrench(masses, config.positions, self.gravity, accelerations)
+        return reduce_angles(axis_angles(self.axes, p_c, f_r, n_r, xp), xp)
+
+    def margin(
+        self,
+        alpha: Any,
+        beta: Any,
+        m_p: Any,
+        phi: Any = 0.0,
+        theta: Any = 0.0,
+        phi2: Any = 0.0,
+        theta2: Any = 0.0,
+        accelerations: Sequence[Vec3] | None = None,
+    ) -> MarginResult:
+        """Vectorized margin; raises ValueError naming a non-finite or negative input."""
+        named = {"alpha": alpha, "beta": beta, "phi": phi, "theta": theta, "phi2": phi2, "theta2": theta2, "m_p": m_p}
+        arrays = {k: np.asarray(v, dtype=float) for k, v in named.items()}
+        for k, v in arrays.items():
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"{k}: must be finite")
+        if np.any(arrays["m_p"] < 0.0):
+            raise ValueError("m_p: payload mass must not be negative")
+        a = arrays
+        config = self.configuration(a["alpha"], a["beta"], a["phi"], a["theta"], a["phi2"], a["theta2"])
+        return self.evaluate(config, a["m_p"], accelerations)
+
+    def margin_scalar(
+        self,
+        alpha: float,
+        beta: float,
+        m_p: float,
+        phi: float = 0.0,
+        theta: float = 0.0,
+        phi2: float = 0.0,
+        theta2: float = 0.0,
+        accelerations: Sequence[Vec3] | None = None,
+    ) -> float:
+        """theta* [rad] for one state in plain floats (the same formulas as ``margin``)."""
+        if not (m_p >= 0.0 and math.isfinite(alpha + beta + phi + theta + phi2 + theta2)):
+            raise ValueError(f"non-finite angle or invalid payload mass m_p = {m_p}")
+        config = configuration(self.params, alpha, beta, phi, theta, phi2, theta2, math)
+        masses = body_masses(self.params, m_p)
+        p_c, f_r, n_r = net_wrench(masses, config.positions, self.gravity, accelerations)
+        return min(axis_angles(self.axes, p_c, f_r, n_r, math))

@@ -1,0 +1,108 @@
+"""The crane-gym command line: JSON keys, exit codes, one-line errors, chart files."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from crane_gym.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_margin_json(capsys, model):
+    code, out, _ = run(capsys, "margin", "--alpha", "0", "--beta", "90", "--payload", "1", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert set(data) >= {"margin_deg", "axis_angles_deg", "critical_axis"}
+    assert data["margin_deg"] == pytest.approx(math.degrees(model.margin_scalar(0.0, math.pi / 2, 1.0)))
+    assert len(data["axis_angles_deg"]) == 4 and data["critical_axis"] == 0 and data["critical_axis_name"] == "left"
+
+
+def test_margin_swing_and_crane_file(capsys, tmp_path):
+    crane = tmp_path / "c.yaml"
+    crane.write_text("m_c: 40.0\n")
+    _, light, _ = run(capsys, "margin", "--alpha", "0", "--beta", "90", "--payload", "1", "--json")
+    _, heavy, _ = run(
+        capsys, "margin", "--alpha", "0", "--beta", "90", "--payload", "1", "--crane", str(crane), "--json"
+    )
+    _, swung, _ = run(capsys, "margin", "--alpha", "0", "--beta", "90", "--payload", "1", "--theta", "10", "--json")
+    assert json.loads(heavy)["margin_deg"] > json.loads(light)["margin_deg"] > json.loads(swung)["margin_deg"]
+
+
+def test_max_payload_json(capsys):
+    code, out, _ = run(
+        capsys, "max-payload", "--alpha", "0", "--beta", "90", "--motion", "straight", "--accel", "1", "--json"
+    )
+    data = json.loads(out)
+    assert code == 0 and data["max_payload_kg"] == pytest.approx(1.4187, abs=1e-3)
+    assert data["swing_rad"] == {"phi": pytest.approx(4 / 9.81), "theta": pytest.approx(4 / 9.81)}
+    _, out, _ = run(
+        capsys, "max-payload", "--alpha", "10", "--worst-beta", "--motion", "slew", "--rate", "0.73", "--json"
+    )
+    assert json.loads(out)["beta_deg"] in (0.0, 90.0, 270.0)
+    _, out, _ = run(capsys, "max-payload", "--alpha", "0", "--beta", "90", "--pendulum", "double", "--json")
+    assert json.loads(out)["max_payload_kg"] == pytest.approx(0.7638, abs=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["margin", "--alpha", "0", "--beta", "90", "--payload", "-1"], "--payload"),
+        (["margin", "--alpha", "120", "--beta", "0", "--payload", "1"], "--alpha"),
+        (["margin", "--alpha", "nan", "--beta", "0", "--payload", "1"], "--alpha"),
+        (["max-payload", "--alpha", "0", "--beta", "0", "--motion", "straight"], "accel"),
+        (["max-payload", "--alpha", "0", "--motion", "static"], "--beta"),
+        (["max-payload", "--alpha", "0", "--beta", "0", "--motion", "slew", "--rate", "5"], "rate"),
+        (["chart", "--case", "warp:speed=1", "--out", "x.png"], "motion"),
+        (["chart", "--case", "circular:speed", "--out", "x.png"], "--case"),
+    ],
+)
+def test_bad_arguments_exit_2_with_one_line(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and needle in err
+
+
+def test_argparse_errors_are_one_line_too():
+    proc = subprocess.run([sys.executable, "-m", "crane_gym", "margin", "--alpha", "x"], capture_output=True, text=True)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_chart_writes_a_png(capsys, tmp_path):
+    out = tmp_path / "chart.png"
+    code, _, _ = run(
+        capsys, "chart", "--alpha", "30", "45", "--case", "static", "--case", "straight:accel=1", "--out", str(out)
+    )
+    assert code == 0 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    out = tmp_path / "alpha.png"
+    code, _, _ = run(capsys, "chart", "--kind", "alpha", "--case", "slew:rate=0.73", "--out", str(out))
+    assert code == 0 and out.exists()
+
+
+def test_charts_from_config(capsys, tmp_path):
+    config = tmp_path / "charts.yaml"
+    config.write_text(
+        "charts:\n  - {name: one, kind: polar, max_kg: 10, step_deg: 10,"
+        " curves: [{label: s, motion: static, alpha_deg: 0}]}\n"
+    )
+    code, _, _ = run(capsys, "charts", "--config", str(config), "--out-dir", str(tmp_path / "out"))
+    assert code == 0
+    assert (tmp_path / "out/one.png").exists() and (tmp_path / "out/data/one.csv").exists()
+    summary = (tmp_path / "out/summary.md").read_text()
+    assert "crane-gym charts --config" in summary and "| one | s | 2.35 |" in summary
+    config.write_text("charts:\n  - {name: one, kind: polar, max_kg: 10, curves: [{motion: static, alpha: 0}]}\n")
+    code, _, err = run(capsys, "charts", "--config", str(config), "--out-dir", str(tmp_path / "out"))
+    assert code == 2 and "alpha" in err
+
+
+def test_bench_prints_figures(capsys):
+    code, out, _ = run(capsys, "bench", "stability", "--states", "100", "--repeat", "1", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["single"]["scalar_us"] > 0 and data["double"]["batched_us_per_state"] > 0
