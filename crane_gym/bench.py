@@ -13,6 +13,10 @@ from crane_gym.params import CraneParams
 from crane_gym.stability import StabilityModel, Straight, max_payload
 
 
+#: Physics steps per control step in ``bench sim`` (the environment's default frame skip).
+FRAME_SKIP = 10
+
+
 def _best(fn: Callable[[], Any], number: int, repeat: int) -> float:
     """Seconds per call, best of ``repeat`` runs of ``number`` calls."""
     best = math.inf
@@ -47,11 +51,46 @@ def bench_stability(states: int, repeat: int) -> dict[str, Any]:
     return out
 
 
+def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
+    """Physics rate, readout and margin cost, and a control step of ``FRAME_SKIP``
+    substeps with readout and margin against the same substeps alone."""
+    from crane_gym.sim import CraneSim, Command
+
+    out: dict[str, Any] = {"dt_s": None, "frame_skip": FRAME_SKIP}
+    for pendulum in ("single", "double"):
+        with CraneSim(CraneParams(pendulum=pendulum)) as sim:
+            out["dt_s"] = sim.config.dt
+            sim.reset(0.5, 0.3, phi=0.1, settle=0.2)
+            cmd = Command(0.5, 0.1, 0.3, -0.1)
+            raw = _best(lambda: sim.step(cmd, steps, check_contacts=False), 1, repeat) / steps
+            checked = _best(lambda: sim.step(cmd, steps), 1, repeat) / steps
+            readout = _best(sim.state, 2_000, repeat)
+            state = sim.state()
+            margin = _best(lambda: sim.margin(state), 2_000, repeat)
+
+            def control_step() -> None:
+                sim.step(cmd, FRAME_SKIP)
+                sim.margin(sim.state())
+
+            control = _best(control_step, max(1, steps // FRAME_SKIP), repeat)
+            out[pendulum] = {
+                "physics_steps_per_s": 1.0 / raw,
+                "physics_steps_per_s_contact_check": 1.0 / checked,
+                "readout_us": 1e6 * readout,
+                "margin_of_state_us": 1e6 * margin,
+                "control_steps_per_s": 1.0 / control,
+                "control_step_over_raw_physics": control / (FRAME_SKIP * raw),
+            }
+    return out
+
+
 def run(target: str, states: int, repeat: int) -> dict[str, Any]:
     if states < 1 or repeat < 1:
         raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
     if target == "stability":
         return bench_stability(states, repeat)
+    if target == "sim":
+        return bench_sim(states, repeat)
     raise ValueError(f"unknown bench target {target!r}")
 
 

@@ -142,7 +142,8 @@ def cmd_charts(args: argparse.Namespace) -> None:
 def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym import bench
 
-    results = bench.run(args.target, states=args.states, repeat=args.repeat)
+    states = args.states or {"stability": 10_000, "sim": 2_400}[args.target]
+    results = bench.run(args.target, states=states, repeat=args.repeat)
     print(json.dumps(results) if args.json else bench.format_results(results))
 
 
@@ -199,8 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_charts)
 
     p = sub.add_parser("bench", help="speed figures")
-    p.add_argument("target", choices=("stability",))
-    p.add_argument("--states", type=int, default=10_000, help="batch size")
+    p.add_argument("target", choices=("stability", "sim"))
+    p.add_argument("--states", type=int, default=None, help="stability: batch size (10000); sim: physics steps per timing (2400)")
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)

@@ -58,3 +58,15 @@ def swing_components(angle: Any, ex: Any, ey: Any) -> tuple[Any, Any]:
     theta = np.arcsin(s * ey)
     phi = np.arctan2(s * ex, np.cos(angle))
     return phi, theta
+
+
+def double_pendulum_modes(l1: float, l2: float, m1: float, m2: float, g: float) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequencies [rad/s] (ascending) and mode shapes (columns: phi1, phi2 with
+    phi2 relative to the upper segment) of the linearized double pendulum [4.1]-[4.2]:
+    (phi1, phi2)'' = -K (phi1, phi2) with
+    K = [[g/l1, -(g/l1)(m2/m1)], [-g/l1, g/l2 + (g/l1)(m2/m1) + (g/l2)(m2/m1)]]."""
+    mu = m2 / m1
+    k = np.array([[g / l1, -(g / l1) * mu], [-g / l1, g / l2 + (g / l1) * mu + (g / l2) * mu]])
+    w2, shapes = np.linalg.eig(k)
+    order = np.argsort(w2.real)
+    return np.sqrt(w2.real[order]), shapes.real[:, order]

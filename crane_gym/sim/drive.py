@@ -1,0 +1,135 @@
+"""The specified (driven) motion: base kinematics [5.1], slew and luff, with limits.
+
+The base frame is level, turned by the heading psi, with its origin on the ground under
+the cart centre; the reference speed v and steering angle gamma are those of the front
+axle in [5.1]: d/dt (x_F, y_F, psi) = (v cos(psi + gamma), v sin(psi + gamma), v sin(gamma) / l_c).
+The cart centre, l_c / 2 behind the front axle, then moves with
+v_C = (v cos gamma, v sin(gamma) / 2) in the base frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from crane_gym.params import CraneParams
+from crane_gym.sim.config import SimConfig
+from crane_gym.stability.geometry import Vec3
+
+
+class Command(NamedTuple):
+    """Commanded accelerations, held over a control step."""
+
+    accel: float  #: front-axle acceleration v' [m/s^2]
+    steer_rate: float  #: steering rate gamma' [rad/s]
+    slew_accel: float  #: beta'' [rad/s^2]
+    luff_accel: float  #: alpha'' [rad/s^2]
+
+
+ZERO_COMMAND = Command(0.0, 0.0, 0.0, 0.0)
+
+
+def check_command(cmd: Command, cfg: SimConfig) -> None:
+    """ValueError naming the first non-finite or out-of-range command."""
+    limits = (cfg.accel_max, cfg.steer_rate_max, cfg.slew_accel_max, cfg.luff_accel_max)
+    for name, value, limit in zip(Command._fields, cmd, limits, strict=True):
+        if not math.isfinite(value):
+            raise ValueError(f"command {name}: must be finite, got {value}")
+        if abs(value) > limit:
+            raise ValueError(f"command {name}: |{value}| exceeds the limit {limit}")
+
+
+@dataclass(slots=True)
+class Drive:
+    """Integrated specified motion and the accelerations applied in the last step."""
+
+    x: float = 0.0  #: cart centre [m], world
+    y: float = 0.0
+    psi: float = 0.0  #: heading [rad]
+    v: float = 0.0  #: front-axle speed [m/s]
+    gamma: float = 0.0  #: steering angle [rad]
+    beta: float = 0.0  #: slew angle [rad]
+    beta_dot: float = 0.0
+    alpha: float = 0.0  #: luff angle [rad]
+    alpha_dot: float = 0.0
+    v_dot: float = 0.0  #: applied accelerations (after the limits)
+    gamma_dot: float = 0.0
+    beta_ddot: float = 0.0
+    alpha_ddot: float = 0.0
+
+    def advance(self, cmd: Command, cfg: SimConfig, steer_max: float, l_c: float) -> None:
+        """One semi-implicit Euler step of ``cfg.dt`` under ``cmd`` with the limits."""
+        dt = cfg.dt
+        v = min(max(self.v + cmd.accel * dt, -cfg.speed_max), cfg.speed_max)
+        gamma = min(max(self.gamma + cmd.steer_rate * dt, -steer_max), steer_max)
+        beta_dot = min(max(self.beta_dot + cmd.slew_accel * dt, -cfg.slew_rate_max), cfg.slew_rate_max)
+        brake_up = math.sqrt(2.0 * cfg.luff_accel_max * max(cfg.luff_max - self.alpha, 0.0))
+        brake_down = math.sqrt(2.0 * cfg.luff_accel_max * max(self.alpha - cfg.luff_min, 0.0))
+        alpha_dot = self.alpha_dot + cmd.luff_accel * dt
+        alpha_dot = min(max(alpha_dot, -cfg.luff_rate_max, -brake_down), cfg.luff_rate_max, brake_up)
+        self.v_dot, self.gamma_dot = (v - self.v) / dt, (gamma - self.gamma) / dt
+        self.beta_ddot, self.alpha_ddot = (beta_dot - self.beta_dot) / dt, (alpha_dot - self.alpha_dot) / dt
+        self.v, self.gamma, self.beta_dot, self.alpha_dot = v, gamma, beta_dot, alpha_dot
+        vx, vy = self.centre_velocity_world()
+        self.x += vx * dt
+        self.y += vy * dt
+        self.psi += self.yaw_rate(l_c) * dt
+        self.beta += beta_dot * dt
+        self.alpha = min(max(self.alpha + alpha_dot * dt, cfg.luff_min), cfg.luff_max)
+
+    def yaw_rate(self, l_c: float) -> float:
+        return self.v * math.sin(self.gamma) / l_c
+
+    def centre_velocity_base(self) -> tuple[float, float]:
+        return self.v * math.cos(self.gamma), 0.5 * self.v * math.sin(self.gamma)
+
+    def centre_velocity_world(self) -> tuple[float, float]:
+        bx, by = self.centre_velocity_base()
+        c, s = math.cos(self.psi), math.sin(self.psi)
+        return c * bx - s * by, s * bx + c * by
+
+
+def point_acceleration(
+    drive: Drive, l_c: float, r: Vec3, r_dot: Vec3 = (0.0, 0.0, 0.0), r_ddot: Vec3 = (0.0, 0.0, 0.0)
+) -> Vec3:
+    """Inertial acceleration, in base-frame components, of a point at ``r`` moving
+    relative to the base frame with ``r_dot``, ``r_ddot``:
+    a = a_O + psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x r' + r''."""
+    d = drive
+    cg, sg = math.cos(d.gamma), math.sin(d.gamma)
+    vx, vy = d.v * cg, 0.5 * d.v * sg
+    w = d.v * sg / l_c
+    w_dot = (d.v_dot * sg + d.v * d.gamma_dot * cg) / l_c
+    ax = d.v_dot * cg - d.v * d.gamma_dot * sg - w * vy
+    ay = 0.5 * (d.v_dot * sg + d.v * d.gamma_dot * cg) + w * vx
+    x, y, _ = r
+    return (
+        ax - w_dot * y - w * w * x - 2.0 * w * r_dot[1] + r_ddot[0],
+        ay + w_dot * x - w * w * y + 2.0 * w * r_dot[0] + r_ddot[1],
+        r_ddot[2],
+    )
+
+
+def boom_point_motion(drive: Drive, params: CraneParams, reaches: tuple[float, ...]) -> list[tuple[Vec3, Vec3]]:
+    """Relative velocity and acceleration (base frame) of the boom points at each reach
+    L from the boom foot, r = B(beta) + L u(alpha, beta) (section 2), with the
+    horizontal radius R = l_a2 + L cos(alpha) from the slew axis:
+
+        r'  = L a' (-sa cb, -sa sb, ca) + R b' (-sb, cb, 0)
+        r'' = -(L (a'' sa + a'^2 ca) + R b'^2) (cb, sb, 0) + (R b'' - 2 L sa a' b') (-sb, cb, 0)
+              + L (a'' ca - a'^2 sa) z
+    """
+    d = drive
+    ca, sa, cb, sb = math.cos(d.alpha), math.sin(d.alpha), math.cos(d.beta), math.sin(d.beta)
+    a1, a2, b1, b2 = d.alpha_dot, d.alpha_ddot, d.beta_dot, d.beta_ddot
+    out = []
+    for reach in reaches:
+        radius = params.l_a2 + reach * ca
+        la, rb = reach * a1, radius * b1
+        vel = (-la * sa * cb - rb * sb, -la * sa * sb + rb * cb, la * ca)
+        inward = reach * (a2 * sa + a1 * a1 * ca) + rb * b1
+        tangential = radius * b2 - 2.0 * la * sa * b1
+        acc = (-inward * cb - tangential * sb, -inward * sb + tangential * cb, reach * (a2 * ca - a1 * a1 * sa))
+        out.append((vel, acc))
+    return out
