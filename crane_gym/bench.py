@@ -12,7 +12,6 @@ import numpy as np
 from crane_gym.params import CraneParams
 from crane_gym.stability import StabilityModel, Straight, max_payload
 
-
 #: Physics steps per control step in ``bench sim`` (the environment's default frame skip).
 FRAME_SKIP = 10
 
@@ -51,36 +50,52 @@ def bench_stability(states: int, repeat: int) -> dict[str, Any]:
     return out
 
 
+def _bench_one_sim(sim: Any, cmd: Any, steps: int, repeat: int) -> dict[str, float]:
+    """Each timed run starts from the same rest pose (boom over the rear, light payload),
+    so the gentle command never tips the crane however long the run."""
+
+    def timed(run: Callable[[], Any]) -> float:
+        best = math.inf
+        for _ in range(repeat):
+            sim.reset(0.5, math.pi, payload_mass=0.5, phi=0.1)
+            t0 = time.perf_counter()
+            run()
+            best = min(best, time.perf_counter() - t0)
+        return best
+
+    raw = timed(lambda: sim.step(cmd, steps, check_contacts=False)) / steps
+    checked = timed(lambda: sim.step(cmd, steps)) / steps
+    n_control = max(1, steps // FRAME_SKIP)
+
+    def control_steps() -> None:
+        for _ in range(n_control):
+            sim.step(cmd, FRAME_SKIP)
+            sim.margin(sim.state())
+
+    control = timed(control_steps) / n_control
+    readout = _best(sim.state, 2_000, repeat)
+    state = sim.state()
+    margin = _best(lambda: sim.margin(state), 2_000, repeat)
+    return {
+        "physics_steps_per_s": 1.0 / raw,
+        "physics_steps_per_s_contact_check": 1.0 / checked,
+        "readout_us": 1e6 * readout,
+        "margin_of_state_us": 1e6 * margin,
+        "control_steps_per_s": 1.0 / control,
+        "control_step_over_raw_physics": control / (FRAME_SKIP * raw),
+    }
+
+
 def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
     """Physics rate, readout and margin cost, and a control step of ``FRAME_SKIP``
     substeps with readout and margin against the same substeps alone."""
-    from crane_gym.sim import CraneSim, Command
+    from crane_gym.sim import Command, CraneSim
 
-    out: dict[str, Any] = {"dt_s": None, "frame_skip": FRAME_SKIP}
+    out: dict[str, Any] = {"frame_skip": FRAME_SKIP}
     for pendulum in ("single", "double"):
         with CraneSim(CraneParams(pendulum=pendulum)) as sim:
-            out["dt_s"] = sim.config.dt
-            sim.reset(0.5, 0.3, phi=0.1, settle=0.2)
-            cmd = Command(0.5, 0.1, 0.3, -0.1)
-            raw = _best(lambda: sim.step(cmd, steps, check_contacts=False), 1, repeat) / steps
-            checked = _best(lambda: sim.step(cmd, steps), 1, repeat) / steps
-            readout = _best(sim.state, 2_000, repeat)
-            state = sim.state()
-            margin = _best(lambda: sim.margin(state), 2_000, repeat)
-
-            def control_step() -> None:
-                sim.step(cmd, FRAME_SKIP)
-                sim.margin(sim.state())
-
-            control = _best(control_step, max(1, steps // FRAME_SKIP), repeat)
-            out[pendulum] = {
-                "physics_steps_per_s": 1.0 / raw,
-                "physics_steps_per_s_contact_check": 1.0 / checked,
-                "readout_us": 1e6 * readout,
-                "margin_of_state_us": 1e6 * margin,
-                "control_steps_per_s": 1.0 / control,
-                "control_step_over_raw_physics": control / (FRAME_SKIP * raw),
-            }
+            out["physics_rate_hz"] = 1.0 / sim.config.dt
+            out[pendulum] = _bench_one_sim(sim, Command(0.3, 0.05, 0.2, 0.05), steps, repeat)
     return out
 
 

@@ -19,6 +19,7 @@ from crane_gym.stability import StabilityModel, make_motion, max_payload, worst_
 from crane_gym.stability.geometry import AXIS_NAMES
 from crane_gym.stability.load_chart import KINDS, ChartSpec, CurveSpec, load_chart_specs
 from crane_gym.stability.pseudo_dynamic import MOTIONS
+from crane_gym.stability.swing import bang_coast_bang_timed_swing
 
 DEFAULT_CHART_CONFIG = Path("configs/charts/thesis.yaml")
 
@@ -139,6 +140,95 @@ def cmd_charts(args: argparse.Namespace) -> None:
         print(f"wrote {path}")
 
 
+#: Simulated sweep when the CLI leaves the swept angle out [deg].
+POLAR_SWEEP = tuple(range(0, 360, 30))
+ALPHA_SWEEP = tuple(range(0, 81, 10))
+
+
+def cmd_validate(args: argparse.Namespace) -> None:
+    from crane_gym.validation.cases import Case, max_swing
+    from crane_gym.validation.report import ValidationChart, plot_validation_chart, run_cases
+
+    params = _crane(args)
+    if args.motion == "swing":
+        if args.accel is None or args.speed is None:
+            raise CliError("swing: --accel and --speed are required")
+        if args.cable is not None:
+            params = params.replace(l=args.cable)
+        Case("straight", 30.0, 180.0, params.pendulum, accel=args.accel, speed=args.speed)  # validates the magnitudes
+        swing = max_swing(params, args.accel, args.speed)
+        linear = float(bang_coast_bang_timed_swing(args.accel, args.speed / args.accel, params.l, params.g))
+        data = {"max_swing_rad": swing, "linear_prediction_rad": linear, "four_m_over_g_rad": 4 * args.accel / params.g}
+        _print(
+            args,
+            data,
+            f"max swing {swing:.4f} rad (linear pendulum, in-phase braking: {linear:.4f} rad; 4M/g = {data['four_m_over_g_rad']:.4f} rad)",
+        )
+        return
+    polar = args.motion in ("static", "straight", "circular")
+    alpha = args.alpha if args.alpha is not None else (0.0 if polar else None)
+    beta = args.beta if args.beta is not None else (None if polar else {"slew": 0.0, "luff": 90.0}[args.motion])
+    swept = POLAR_SWEEP if polar and beta is None else ALPHA_SWEEP if alpha is None else None
+    template = Case(
+        args.motion,
+        alpha if alpha is not None else 0.0,
+        beta if beta is not None else 0.0,
+        params.pendulum,
+        args.accel,
+        args.speed,
+        args.rate,
+    )
+    values = swept or ((template.beta_deg,) if polar else (template.alpha_deg,))
+    label = f"{args.motion} " + ", ".join(
+        f"{k} {getattr(template, k)}" for k in ("accel", "speed", "rate") if getattr(template, k) is not None
+    )
+    first = (
+        template
+        if polar
+        else Case(args.motion, values[0], template.beta_deg, params.pendulum, args.accel, args.speed, args.rate)
+    )
+    chart = ValidationChart(
+        args.motion,
+        "polar" if polar else "alpha",
+        label,
+        params.pendulum,
+        args.max_kg,
+        tuple(float(v) for v in values),
+        ((label, first),),
+    )
+    results = run_cases(params, (chart,), args.workers)
+    outcomes = [results[c] for c in chart.cases()[0]]
+    if args.out:
+        plot_validation_chart(params, chart, results, Path(args.out), "crane-gym validate " + " ".join(sys.argv[2:]))
+    data = {
+        "cases": [
+            {
+                "alpha_deg": o.alpha_deg,
+                "beta_deg": o.beta_deg,
+                "predicted_kg": o.predicted_kg,
+                "simulated_kg": o.simulated_kg,
+            }
+            for o in outcomes
+        ]
+    }
+    text = "\n".join(
+        f"alpha {o.alpha_deg:5.1f} deg  beta {o.beta_deg:6.1f} deg  predicted {o.predicted_kg:7.3f} kg  simulated {o.simulated_kg:7.3f} kg"
+        for o in outcomes
+    )
+    _print(args, data, text)
+
+
+def cmd_validate_all(args: argparse.Namespace) -> None:
+    from crane_gym.validation.report import load_validation_specs, write_validation
+
+    charts = load_validation_specs(args.config)
+    command = (
+        f"crane-gym validate-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
+    )
+    for path in write_validation(_crane(args), charts, Path(args.out_dir), command, args.workers):
+        print(f"wrote {path}")
+
+
 def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym import bench
 
@@ -199,9 +289,33 @@ def build_parser() -> argparse.ArgumentParser:
     _add_crane_args(p)
     p.set_defaults(func=cmd_charts)
 
+    p = sub.add_parser("validate", help="simulated against predicted max payload (thesis ch. 5)")
+    p.add_argument("motion", choices=(*MOTIONS, "swing"))
+    p.add_argument("--alpha", type=float, help="luff angle [deg] (slew, luff: swept 0..80 if left out; else 0)")
+    p.add_argument("--beta", type=float, help="slew angle [deg] (static, straight, circular: swept 0..330 if left out)")
+    p.add_argument("--accel", type=float, help="straight [m/s^2], slew and luff [rad/s^2] acceleration")
+    p.add_argument("--speed", type=float, help="straight, circular: speed [m/s]")
+    p.add_argument("--rate", type=float, help="slew or luff rate [rad/s]")
+    p.add_argument("--cable", type=float, help="swing: cable length [m]")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.add_argument("--max-kg", type=float, default=10.0, help="payload axis limit of --out [kg]")
+    p.add_argument("--out", metavar="FILE.png")
+    _add_crane_args(p)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("validate-all", help="every validation chart of a config (regenerates results/validation)")
+    p.add_argument("--config", default="configs/validation/thesis.yaml")
+    p.add_argument("--out-dir", default="results/validation")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    _add_crane_args(p)
+    p.set_defaults(func=cmd_validate_all)
+
     p = sub.add_parser("bench", help="speed figures")
     p.add_argument("target", choices=("stability", "sim"))
-    p.add_argument("--states", type=int, default=None, help="stability: batch size (10000); sim: physics steps per timing (2400)")
+    p.add_argument(
+        "--states", type=int, default=None, help="stability: batch size (10000); sim: physics steps per timing (2400)"
+    )
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)

@@ -11,18 +11,26 @@ from matplotlib.figure import Figure
 from crane_gym.stability.load_chart import ChartSpec, Curve
 
 
-def plot_load_chart(spec: ChartSpec, curves: Sequence[Curve], out: str | Path, footer: str = "") -> Path:
+def plot_load_chart(
+    spec: ChartSpec, curves: Sequence[Curve], out: str | Path, footer: str = "", points: Sequence[np.ndarray] = ()
+) -> Path:
     """Polar chart (beta counter-clockwise from the cart's front, at the top) or
-    max payload over alpha; payloads above ``spec.max_kg`` are clipped to the rim."""
+    max payload over alpha; payloads above ``spec.max_kg`` are clipped to the rim.
+    ``points[i]``, if given, are (angle_deg, kg) rows drawn as markers in curve i's colour
+    (simulated values beside a predicted line)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     polar = spec.kind == "polar"
     fig = Figure(figsize=(6.4, 6.4) if polar else (7.0, 4.8))
     ax = fig.add_subplot(projection="polar" if polar else None)
-    for curve in curves:
+    for i, curve in enumerate(curves):
         kg = np.minimum(curve.result.max_payload_kg, spec.max_kg)
         x = np.radians(curve.angle_deg) if polar else curve.angle_deg
-        ax.plot(x, kg, label=curve.spec.label, linewidth=1.6)
+        (line,) = ax.plot(x, kg, label=curve.spec.label, linewidth=1.6)
+        if i < len(points) and len(points[i]):
+            angle, sim_kg = np.asarray(points[i]).T
+            px = np.radians(angle) if polar else angle
+            ax.plot(px, np.minimum(sim_kg, spec.max_kg), "o", color=line.get_color(), markersize=5, markeredgecolor="k")
     if polar:
         ax.set_theta_zero_location("N")
         ax.set_theta_direction(1)

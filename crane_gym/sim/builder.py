@@ -9,6 +9,11 @@ Chain of links (joint i moves link i; model doc, section 6):
           -> cable (spherical) -> payload             single pendulum
           -> cable (spherical) -> hook -> cable (spherical) -> payload   double
 
+The heave, pitch and roll joints sit on the ground under the cart centre (the origin of
+the cart frame), so the driven base pushes the cart there, as tyre friction would: an
+inertial force at the centre of mass then tips the cart with its full height as lever
+arm, the couple M a h_com of the model doc (section 4), not the height above a joint.
+
 Massless parts of the model get 1e-4 kg so the articulated-body solver stays regular;
 the payload and hook are point masses with a 1 cm radius of gyration. Link and joint
 damping are zero, default motors are disabled (pybullet-notes pitfalls 1-2).
@@ -76,16 +81,16 @@ def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_ma
     x = add(MASSLESS_KG, -1, PRISMATIC, (1, 0, 0))
     y = add(MASSLESS_KG, x, PRISMATIC, (0, 1, 0))
     yaw = add(MASSLESS_KG, y, REVOLUTE, (0, 0, 1))
-    heave = add(MASSLESS_KG, yaw, PRISMATIC, (0, 0, 1), pos=(0.0, 0.0, 2 * p.r))
+    heave = add(MASSLESS_KG, yaw, PRISMATIC, (0, 0, 1))
     pitch = add(MASSLESS_KG, heave, REVOLUTE, (0, 1, 0))
     plate = (p.m_c * p.b_c**2 / 12, p.m_c * p.l_c**2 / 12, p.m_c * (p.l_c**2 + p.b_c**2) / 12)
-    cart = add(p.m_c, pitch, REVOLUTE, (1, 0, 0), com=(p.l_com, p.b_com, 0.0), inertia=plate)
+    cart = add(p.m_c, pitch, REVOLUTE, (1, 0, 0), com=(p.l_com, p.b_com, 2 * p.r), inertia=plate)
     corners = ((-1, 1), (1, 1), (1, -1), (-1, -1))
     wheels = tuple(
-        add(0.0, cart, FIXED, (0, 0, 1), pos=(sx * p.l_c / 2, sy * p.b_c / 2, -p.r), shape=wheel_shape)
+        add(0.0, cart, FIXED, (0, 0, 1), pos=(sx * p.l_c / 2, sy * p.b_c / 2, p.r), shape=wheel_shape)
         for sx, sy in corners
     )
-    slew = add(MASSLESS_KG, cart, REVOLUTE, (0, 0, 1), pos=(p.l_a, 0.0, 0.0))
+    slew = add(MASSLESS_KG, cart, REVOLUTE, (0, 0, 1), pos=(p.l_a, 0.0, 2 * p.r))
     rod = p.m_b * p.l_b**2 / 12
     boom = add(
         p.m_b,

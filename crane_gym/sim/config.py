@@ -27,7 +27,7 @@ class SimConfig:
     speed_max: float = 3.0  #: |v| of the front axle [m/s]
     steer_max: float | None = None  #: |gamma| [rad]; None: the crane's gamma_max
     slew_rate_max: float = 1.2  #: |beta'| [rad/s]
-    luff_min: float = 0.0  #: lowest luff angle [rad]
+    luff_min: float = 0.0  #: lowest luff angle [rad] (down to -pi/4: below horizontal)
     luff_max: float = math.radians(80.0)  #: highest luff angle [rad]
     luff_rate_max: float = 0.6  #: |alpha'| [rad/s]
     accel_max: float = 3.0  #: |commanded base acceleration| [m/s^2]
@@ -63,9 +63,9 @@ class SimConfig:
             raise ConfigError("dt", f"time step {self.dt} s is too coarse for the tyre springs (<= 0.01 s)")
         if self.steer_max is not None and not 0.0 < self.steer_max < math.pi / 2:
             raise ConfigError("steer_max", f"must lie in (0, pi/2) rad, got {self.steer_max}")
-        if not 0.0 <= self.luff_min < self.luff_max <= math.pi / 2:
+        if not -math.pi / 4 <= self.luff_min < self.luff_max <= math.pi / 2:
             raise ConfigError(
-                "luff_max", f"need 0 <= luff_min < luff_max <= pi/2 rad, got {self.luff_min}, {self.luff_max}"
+                "luff_max", f"need -pi/4 <= luff_min < luff_max <= pi/2 rad, got {self.luff_min}, {self.luff_max}"
             )
 
     def replace(self, **changes: Any) -> SimConfig:

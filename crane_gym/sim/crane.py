@@ -8,8 +8,13 @@ pitches, rolls and heaves on four push-only tyre springs; the cable masses swing
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import functools
 import math
+import os
+import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,7 +27,7 @@ from crane_gym.sim.builder import CraneBody, build_crane, point_inertia
 from crane_gym.sim.config import SimConfig
 from crane_gym.sim.drive import ZERO_COMMAND, Command, Drive, boom_point_motion, check_command, point_acceleration
 from crane_gym.stability.cable import double_pendulum_accelerations, payload_acceleration
-from crane_gym.stability.geometry import DOUBLE_BODIES, SINGLE_BODIES, Configuration, Vec3, configuration
+from crane_gym.stability.geometry import DOUBLE_BODIES, SINGLE_BODIES, Configuration, Vec3, body_masses, configuration
 from crane_gym.stability.margin import MarginResult
 from crane_gym.stability.model import StabilityModel
 
@@ -99,7 +104,7 @@ class CraneState:
 
 @dataclass(frozen=True, slots=True)
 class StepReport:
-    """What happened over the substeps of one ``step`` call."""
+    """The fewest wheels in ground contact over the substeps of one ``step`` call."""
 
     min_wheels_in_contact: int
 
@@ -110,6 +115,21 @@ class StepReport:
     @property
     def wheel_lifted(self) -> bool:
         return self.min_wheels_in_contact == 3
+
+
+@contextlib.contextmanager
+def _silenced_c_stdout() -> Iterator[None]:
+    """Send what C code writes to file descriptor 1 to /dev/null for a while."""
+    sys.stdout.flush()
+    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    try:
+        yield
+    finally:
+        ctypes.CDLL(None).fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
 
 
 def _to_cart_swing(d: Vec3, d_dot: Vec3) -> tuple[float, float, float, float]:
@@ -149,7 +169,11 @@ class _Tilt:
         length = math.sqrt(dx * dx + dy * dy + dz * dz)
         d = (dx / length, dy / length, dz / length)
         tx, ty, tz = _cross(self.w, d)
-        rate = ((v_bottom[0] - v_top[0]) / length - tx, (v_bottom[1] - v_top[1]) / length - ty, (v_bottom[2] - v_top[2]) / length - tz)
+        rate = (
+            (v_bottom[0] - v_top[0]) / length - tx,
+            (v_bottom[1] - v_top[1]) / length - ty,
+            (v_bottom[2] - v_top[2]) / length - tz,
+        )
         return self.to_cart(d), self.to_cart(rate)
 
 
@@ -169,28 +193,27 @@ class CraneSim:
         self._check_mass(payload_mass)
         self.payload_mass = payload_mass
         self.steer_max = self.params.gamma_max if self.config.steer_max is None else self.config.steer_max
-        self.client = BulletClient(connection_mode=pb.DIRECT)
+        with _silenced_c_stdout():  # PyBullet prints "argv[0]=" on connect, which would corrupt --json output
+            self.client = BulletClient(connection_mode=pb.DIRECT)
         self.ids: CraneBody = build_crane(self.client, params, self.config, payload_mass)
         self.model = StabilityModel(params)
         self.bodies = DOUBLE_BODIES if params.is_double else SINGLE_BODIES
-        self._body_masses = (
-            (params.m_c, params.m_b, params.m1, payload_mass)
-            if params.is_double
-            else (params.m_c, params.m_b, payload_mass)
-        )
+        self._body_masses = body_masses(params, payload_mass)
         self._links = (self.ids.cart, self.ids.boom, *self.ids.masses)
         self._joints = (*self.ids.driven, *self.ids.passive)
         self._initial = self.client.saveState()
         cid = self.client._client  # bound calls skip BulletClient's per-call wrapper (~2 us each)
         self._get_joints = functools.partial(pb.getJointStates, self.ids.body, self._joints, physicsClientId=cid)
-        self._get_links = functools.partial(pb.getLinkStates, self.ids.body, self._links, computeLinkVelocity=1, physicsClientId=cid)
+        self._get_links = functools.partial(
+            pb.getLinkStates, self.ids.body, self._links, computeLinkVelocity=1, physicsClientId=cid
+        )
         self._get_contacts = functools.partial(pb.getContactPoints, self.ids.body, self.ids.ground, physicsClientId=cid)
         self.drive = Drive()
         self.t = 0.0
 
     @staticmethod
     def _check_mass(mass: float) -> None:
-        if not (isinstance(mass, (int, float)) and math.isfinite(mass) and mass > 0.0):
+        if isinstance(mass, bool) or not (isinstance(mass, (int, float)) and math.isfinite(mass) and mass > 0.0):
             raise ValueError(f"payload_mass: must be a positive number of kg, got {mass!r}")
 
     # ------------------------------------------------------------------ setup
@@ -200,7 +223,7 @@ class CraneSim:
             self.ids.body, self.ids.masses[-1], mass=mass, localInertiaDiagonal=point_inertia(mass)
         )
         self.payload_mass = mass
-        self._body_masses = (*self._body_masses[:-1], mass)
+        self._body_masses = body_masses(self.params, mass)
 
     def reset(
         self,
@@ -215,10 +238,11 @@ class CraneSim:
         settle: float = 0.0,
     ) -> CraneState:
         """Put the crane at rest at luff ``alpha``, slew ``beta`` and heading ``psi``, the
-        cable at the given swing (cart frame), the cart level on springs compressed by
-        the mean static load; then simulate ``settle`` seconds with zero commands."""
+        cable at the given swing (cart frame), the cart where its tyre springs carry it
+        (``_spring_equilibrium``); then simulate ``settle`` seconds with zero commands."""
         cfg = self.config
-        for name, value in (("alpha", alpha), ("beta", beta), ("phi", phi), ("theta", theta), ("psi", psi)):
+        named = {"alpha": alpha, "beta": beta, "phi": phi, "theta": theta, "phi2": phi2, "theta2": theta2, "psi": psi}
+        for name, value in named.items():
             if not math.isfinite(value):
                 raise ValueError(f"{name}: must be finite, got {value}")
         if not cfg.luff_min <= alpha <= cfg.luff_max:
@@ -310,8 +334,10 @@ class CraneSim:
         """Advance ``substeps`` physics steps under ``command`` (held constant).
 
         With ``check_contacts`` the wheel contacts are counted after every substep, so
-        a bucking that lasts a single substep is reported."""
+        a bucking that lasts a single substep is reported; without, only after the last."""
         check_command(command, self.config)
+        if not isinstance(substeps, int) or substeps < 1:
+            raise ValueError(f"substeps: expected a positive integer, got {substeps!r}")
         c, ids, d, cfg = self.client, self.ids, self.drive, self.config
         l_c, forces = self.params.l_c, [1e5] * 5
         least = 4
@@ -333,7 +359,7 @@ class CraneSim:
             if check_contacts:
                 least = min(least, self._wheels_in_contact())
         self.t += substeps * cfg.dt
-        return StepReport(least if check_contacts else -1)
+        return StepReport(least if check_contacts else self._wheels_in_contact())
 
     def _wheel_forces(self) -> list[float]:
         forces = [0.0, 0.0, 0.0, 0.0]
@@ -352,7 +378,9 @@ class CraneSim:
         js = self._get_joints()
         qx, qy, psi, beta, alpha, heave, pitch, roll = (s[0] for s in js)
         psi_dot, beta_dot, alpha_dot, heave_dot, pitch_dot, roll_dot = (s[1] for s in js[2:])
-        if not (math.isfinite(heave + pitch + roll + psi + heave_dot + pitch_dot + roll_dot) and abs(heave) < BLOW_UP_HEAVE):
+        if not (
+            math.isfinite(heave + pitch + roll + psi + heave_dot + pitch_dot + roll_dot) and abs(heave) < BLOW_UP_HEAVE
+        ):
             raise SimulationError(f"physics blew up at t = {self.t:.3f} s: heave {heave}, pitch {pitch}, roll {roll}")
         links = self._get_links()
         cps, sps = math.cos(psi), math.sin(psi)
@@ -376,11 +404,24 @@ class CraneSim:
         acc_tip = point_acceleration(d, l_c, tip, vel_tip, acc_tip_rel)
         if p.is_double:
             acc_hook, acc_payload = double_pendulum_accelerations(
-                g, acc_tip, tip, positions[2], positions[3], v_tip, velocities[2], velocities[3], p.m1, self.payload_mass
+                g,
+                acc_tip,
+                tip,
+                positions[2],
+                positions[3],
+                v_tip,
+                velocities[2],
+                velocities[3],
+                p.m1,
+                self.payload_mass,
             )
             accelerations = (acc_cart, acc_boom, acc_hook, acc_payload)
         else:
-            accelerations = (acc_cart, acc_boom, payload_acceleration(g, acc_tip, tip, positions[2], v_tip, velocities[2]))
+            accelerations = (
+                acc_cart,
+                acc_boom,
+                payload_acceleration(g, acc_tip, tip, positions[2], v_tip, velocities[2]),
+            )
 
         # swing angles and rates relative to the cart frame (the base frame tilted by pitch, roll)
         tilt = _Tilt(pitch, roll, pitch_dot, roll_dot, psi_dot)

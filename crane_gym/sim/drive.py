@@ -68,15 +68,17 @@ class Drive:
         brake_down = math.sqrt(2.0 * cfg.luff_accel_max * max(self.alpha - cfg.luff_min, 0.0))
         alpha_dot = self.alpha_dot + cmd.luff_accel * dt
         alpha_dot = min(max(alpha_dot, -cfg.luff_rate_max, -brake_down), cfg.luff_rate_max, brake_up)
+        alpha = self.alpha + alpha_dot * dt
+        if not cfg.luff_min <= alpha <= cfg.luff_max:  # the last bit of braking: stop on the limit
+            alpha, alpha_dot = min(max(alpha, cfg.luff_min), cfg.luff_max), 0.0
         self.v_dot, self.gamma_dot = (v - self.v) / dt, (gamma - self.gamma) / dt
         self.beta_ddot, self.alpha_ddot = (beta_dot - self.beta_dot) / dt, (alpha_dot - self.alpha_dot) / dt
-        self.v, self.gamma, self.beta_dot, self.alpha_dot = v, gamma, beta_dot, alpha_dot
+        self.v, self.gamma, self.beta_dot, self.alpha_dot, self.alpha = v, gamma, beta_dot, alpha_dot, alpha
         vx, vy = self.centre_velocity_world()
         self.x += vx * dt
         self.y += vy * dt
         self.psi += self.yaw_rate(l_c) * dt
         self.beta += beta_dot * dt
-        self.alpha = min(max(self.alpha + alpha_dot * dt, cfg.luff_min), cfg.luff_max)
 
     def yaw_rate(self, l_c: float) -> float:
         return self.v * math.sin(self.gamma) / l_c

@@ -70,3 +70,11 @@ def double_pendulum_modes(l1: float, l2: float, m1: float, m2: float, g: float) 
     w2, shapes = np.linalg.eig(k)
     order = np.argsort(w2.real)
     return np.sqrt(w2.real[order]), shapes.real[:, order]
+
+
+def bang_coast_bang_timed_swing(accel: Any, t_accel: Any, l: float, g: float) -> Any:
+    """Largest swing of the linear pendulum when the accel and decel steps last
+    ``t_accel`` and the coast puts braking in phase (at the rear extreme):
+    (2 |sin(w t_accel / 2)| + 2) M / g, which is 4 M / g [3.15] for t_accel = (n + 1/2) periods."""
+    w = np.sqrt(g / l)
+    return (2.0 * np.abs(np.sin(w * t_accel / 2.0)) + 2.0) * np.abs(accel) / g

@@ -138,3 +138,47 @@ def test_point_acceleration_of_a_turning_base():
     ex = ((c * vx2 - s * vy2) - vx) / dt
     ey = ((s * vx2 + c * vy2) - vy) / dt
     assert (ax, ay) == (pytest.approx(ex, rel=1e-4), pytest.approx(ey, rel=1e-4))
+
+
+def test_sim_config_yaml():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    assert SimConfig.from_yaml(root / "configs/sim/default.yaml") == SimConfig()
+
+
+def test_several_instances_are_independent(lab):
+    with CraneSim(lab, payload_mass=0.5) as a, CraneSim(lab.replace(pendulum="double"), payload_mass=2.0) as b:
+        sa = a.reset(0.5, 0.0)
+        b.reset(0.2, 1.0)
+        b.step(Command(1.0, 0.0, 0.5, 0.0), 100)
+        assert a.state().wheel_forces == sa.wheel_forces  # b's stepping did not move a
+        assert sum(b.state().wheel_forces) == pytest.approx((lab.m_c + lab.m_b + lab.m1 + 2.0) * lab.g, rel=0.05)
+
+
+def test_a_non_finite_state_raises(lab):
+    from crane_gym.sim import SimulationError
+
+    with CraneSim(lab) as sim:
+        sim.reset(0.5, 0.0)
+        sim.client.resetJointState(sim.ids.body, sim.ids.passive[1], float("nan"))  # corrupt the pitch
+        with pytest.raises(SimulationError, match="blew up"):
+            sim.state()
+        with pytest.raises(ValueError, match="substeps"):
+            sim.step(ZERO_COMMAND, 0)
+
+
+def test_unchecked_step_still_reports_the_final_contacts(lab):
+    with CraneSim(lab) as sim:
+        sim.reset(0.5, 0.0)
+        report = sim.step(ZERO_COMMAND, 10, check_contacts=False)
+        assert report.min_wheels_in_contact == 4 and not report.bucked
+
+
+def test_drive_stops_on_the_luff_range_ends(lab):
+    cfg = SimConfig()
+    drive = Drive(alpha=0.05)
+    for _ in range(480):
+        drive.advance(Command(0.0, 0.0, 0.0, -cfg.luff_accel_max), cfg, lab.gamma_max, lab.l_c)
+        assert cfg.luff_min <= drive.alpha <= cfg.luff_max
+    assert drive.alpha == pytest.approx(cfg.luff_min, abs=1e-4) and drive.alpha_dot == 0.0

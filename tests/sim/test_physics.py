@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from crane_gym.sim import ZERO_COMMAND, CraneSim, SimConfig
+from crane_gym.sim import ZERO_COMMAND, Command, CraneSim, SimConfig
 from crane_gym.stability import StabilityModel, max_payload
 from crane_gym.stability.swing import double_pendulum_modes
 from crane_gym.validation.manoeuvres import bang_coast_bang
@@ -52,11 +52,18 @@ def test_rest_wheel_forces_weight_and_split(sim, lab, alpha, beta):
 
 @pytest.mark.parametrize(("alpha", "beta"), [(0.0, math.pi / 2), (0.5, 0.0), (0.8, -2.5)])
 def test_rest_margin_equals_static_analytic_margin(sim, lab, alpha, beta):
+    """Equal up to the lean on the tyre springs: the sim's geometry leans by the tyre
+    deflection (about 0.1 deg), which turns the margin by at most that angle."""
     state = sim.reset(alpha, beta, payload_mass=1.2, settle=1.5)
     simulated = sim.margin(state)
     static = StabilityModel(lab).margin(alpha, beta, 1.2)
-    assert math.degrees(simulated.margin) == pytest.approx(math.degrees(float(static.margin)), abs=0.05)
+    lean = math.degrees(math.hypot(state.pitch, state.roll))
+    assert 0.0 < lean < 0.2
+    assert abs(math.degrees(simulated.margin) - math.degrees(float(static.margin))) <= lean + 0.005
     assert simulated.critical_axis == int(static.critical_axis)
+    with CraneSim(lab.replace(stiff=100 * lab.stiff, damp=10 * lab.damp)) as stiff:  # a hundred times stiffer tyres
+        state = stiff.reset(alpha, beta, payload_mass=1.2, settle=1.5)
+        assert math.degrees(stiff.margin(state).margin) == pytest.approx(math.degrees(float(static.margin)), abs=0.005)
 
 
 @pytest.mark.parametrize(
@@ -80,7 +87,7 @@ def test_static_max_payload_within_3_percent(lab, pendulum, alpha_deg, beta_deg)
 
 
 def swing_series(sim, seconds):
-    phis, rates = [], []
+    phis = []
     for _ in range(round(seconds / sim.config.dt)):
         sim.step(ZERO_COMMAND, 1, check_contacts=False)
         s = sim.state()
@@ -160,3 +167,22 @@ def test_boom_toward_a_front_wheel_lifts_exactly_one_wheel(sim, model, lab):
     state = sim.state()
     assert least == 3 and state.wheel_lift and not state.bucking
     assert state.wheel_forces[3] == 0.0  # the rear-right wheel, opposite the boom
+
+
+def test_braking_force_acts_at_the_ground(lab):
+    """Accelerating at a, the wheels shift M a h_com / l_c from front to rear: the base
+    pushes the cart at the ground (like tyre friction), so the whole centre-of-mass
+    height is the lever arm (model doc, section 4: the couple M_total M h_com)."""
+    accel, payload = 0.8, 0.1
+    with CraneSim(lab) as sim:
+        rest = sim.reset(0.6, math.pi / 2, payload_mass=payload, settle=1.0)
+        masses = (lab.m_c, lab.m_b, payload)
+        total = sum(masses)
+        h_com = sum(m * r[2] for m, r in zip(masses, rest.positions, strict=True)) / total
+        sim.step(Command(accel, 0.0, 0.0, 0.0), 240)  # let the start transient pass
+        shifts = []
+        for _ in range(24):
+            sim.step(Command(accel, 0.0, 0.0, 0.0), 10)
+            s = sim.state()
+            shifts.append((s.wheel_forces[0] + s.wheel_forces[3]) - (rest.wheel_forces[0] + rest.wheel_forces[3]))
+    assert np.mean(shifts) == pytest.approx(total * accel * h_com / lab.l_c, rel=0.05)

@@ -26,7 +26,10 @@ def test_side_limit_is_the_moment_balance_about_the_left_edge(model, lab):
 
 def test_result_sits_on_the_sign_change(model):
     res = max_payload(model, 0.3, BETAS, Straight(0.8))
-    margin = lambda m: model.margin(0.3, BETAS, m, res.phi, res.theta, accelerations=[(-0.8, 0.0, 0.0)] * 3).margin
+
+    def margin(m):
+        return model.margin(0.3, BETAS, m, res.phi, res.theta, accelerations=[(-0.8, 0.0, 0.0)] * 3).margin
+
     finite = ~res.capped
     assert np.all(margin(res.max_payload_kg)[finite] > 0)
     assert np.all(margin(res.max_payload_kg + 2e-6)[finite] < 0)

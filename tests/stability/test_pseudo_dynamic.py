@@ -8,10 +8,12 @@ import pytest
 
 from crane_gym.configio import ConfigError
 from crane_gym.stability import Circular, Luff, Slew, Straight, make_motion, max_payload, worst_case
+from crane_gym.stability.cable import double_pendulum_accelerations, payload_acceleration
 from crane_gym.stability.pseudo_dynamic import STATIC
 from crane_gym.stability.swing import (
     bang_coast_bang_swing,
     circular_swing,
+    double_pendulum_modes,
     luff_swing,
     slew_swing,
     swing_components,
@@ -146,3 +148,41 @@ def test_make_motion_validates():
         make_motion("hover")
     with pytest.raises(ConfigError, match="accel"):
         make_motion("straight", accel=float("nan"))
+
+
+def test_double_pendulum_modes_match_the_absolute_angle_model():
+    l1, l2, m1, m2 = 0.5, 0.5, 1.0, 2.0
+    omegas, shapes = double_pendulum_modes(l1, l2, m1, m2, G)
+    # textbook linearization in absolute angles: M q'' + K q = 0
+    mass = np.array([[(m1 + m2) * l1**2, m2 * l1 * l2], [m2 * l1 * l2, m2 * l2**2]])
+    stiff = np.diag([(m1 + m2) * G * l1, m2 * G * l2])
+    expected = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(mass, stiff)).real))
+    np.testing.assert_allclose(omegas, expected, rtol=1e-10)
+    assert shapes.shape == (2, 2)
+
+
+def test_cable_tension_gives_the_conical_pendulum_acceleration():
+    """Tip at rest, payload on a horizontal circle: acceleration is centripetal only."""
+    cable, cone = 1.0, 0.3
+    rho = cable * math.sin(cone)
+    omega = math.sqrt(G * math.tan(cone) / rho)
+    tip = (0.0, 0.0, 2.0)
+    payload = (rho, 0.0, 2.0 - cable * math.cos(cone))
+    acc = payload_acceleration((0.0, 0.0, -G), (0.0, 0.0, 0.0), tip, payload, (0.0, 0.0, 0.0), (0.0, omega * rho, 0.0))
+    np.testing.assert_allclose(acc, (-(omega**2) * rho, 0.0, 0.0), atol=1e-12)
+
+
+def test_cable_tensions_at_rest_cancel_gravity():
+    g = (0.0, 0.0, -G)
+    zero = (0.0, 0.0, 0.0)
+    a_hook, a_payload = double_pendulum_accelerations(
+        g, zero, (0, 0, 2.0), (0, 0, 1.5), (0, 0, 1.0), zero, zero, zero, 1.0, 2.0
+    )
+    np.testing.assert_allclose(a_hook, zero, atol=1e-12)
+    np.testing.assert_allclose(a_payload, zero, atol=1e-12)
+    # a tip accelerating upward drags both masses with it
+    a_hook, a_payload = double_pendulum_accelerations(
+        g, (0, 0, 1.0), (0, 0, 2.0), (0, 0, 1.5), (0, 0, 1.0), zero, zero, zero, 1.0, 2.0
+    )
+    np.testing.assert_allclose(a_hook, (0, 0, 1.0), atol=1e-12)
+    np.testing.assert_allclose(a_payload, (0, 0, 1.0), atol=1e-12)
