@@ -1,6 +1,29 @@
-"""crane_gym: safe and fast control of a mobile boom crane (Gymnasium + PyBullet)."""
+"""crane_gym: safe and fast control of a mobile boom crane (Gymnasium + PyBullet).
+
+Importing the package registers the environments (so ``"crane_gym:MobileBoomCrane-v0"``
+works in subprocess workers too):
+
+* ``MobileBoomCrane-v0``: single pendulum;
+* ``MobileBoomCraneDoublePendulum-v0``: hook and payload (``pendulum="double"``).
+"""
+
+import gymnasium
 
 from crane_gym.params import CraneParams
 
-__all__ = ["CraneParams"]
+__all__ = ["ENV_IDS", "CraneParams"]
 __version__ = "0.1.0"
+
+#: Every registered id, with its keyword arguments.
+ENV_IDS = {"MobileBoomCrane-v0": {}, "MobileBoomCraneDoublePendulum-v0": {"pendulum": "double"}}
+#: Control steps per episode: 30 s at the default 24 Hz.
+MAX_EPISODE_STEPS = 720
+
+for _id, _kwargs in ENV_IDS.items():
+    if _id not in gymnasium.registry:
+        gymnasium.register(
+            _id,
+            entry_point="crane_gym.envs.mobile_boom_crane:MobileBoomCraneEnv",
+            max_episode_steps=MAX_EPISODE_STEPS,
+            kwargs=_kwargs,
+        )

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from crane_gym.params import CraneParams
+from crane_gym.sim import Command
 from crane_gym.stability import StabilityModel, Straight, max_payload
 
 #: Physics steps per control step in ``bench sim`` (the environment's default frame skip).
@@ -89,7 +90,7 @@ def _bench_one_sim(sim: Any, cmd: Any, steps: int, repeat: int) -> dict[str, flo
 def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
     """Physics rate, readout and margin cost, and a control step of ``FRAME_SKIP``
     substeps with readout and margin against the same substeps alone."""
-    from crane_gym.sim import Command, CraneSim
+    from crane_gym.sim import CraneSim
 
     out: dict[str, Any] = {"frame_skip": FRAME_SKIP}
     for pendulum in ("single", "double"):
@@ -99,6 +100,46 @@ def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
     return out
 
 
+def _bench_one_env(env_id: str, steps: int, repeat: int) -> dict[str, float]:
+    import gymnasium
+
+    env = gymnasium.make(env_id)
+    env.reset(seed=0)
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, 4)).astype(np.float32)  # drawn outside the timing
+
+    def run_env() -> None:
+        for a in actions:
+            _, _, terminated, truncated, _ = env.step(a)
+            if terminated or truncated:
+                env.reset()
+
+    env_rate = steps / _best(run_env, 1, repeat)
+    frame_skip, sim = env.unwrapped.frame_skip, env.unwrapped.sim
+    sim.reset(0.5, math.pi, payload_mass=0.5)
+    raw = _best(lambda: [sim.client.stepSimulation() for _ in range(steps)], 1, repeat) / steps  # bare PyBullet
+    env.close()
+    vec = gymnasium.make_vec(env_id, num_envs=2, vectorization_mode="async")
+    vec.reset(seed=0)
+    half = max(1, steps // 2)
+    pairs = actions[: 2 * half].reshape(half, 2, 4) if steps >= 2 else np.zeros((1, 2, 4), np.float32)
+    vec_rate = 2 * half / _best(lambda: [vec.step(a) for a in pairs], 1, repeat)
+    vec.close()
+    return {
+        "env_steps_per_s": env_rate,
+        "async_2_envs_steps_per_s": vec_rate,
+        "raw_physics_steps_per_s": 1.0 / raw,
+        "env_rate_over_physics_rate_per_frame_skip": env_rate * frame_skip * raw,
+    }
+
+
+def bench_env(steps: int, repeat: int) -> dict[str, Any]:
+    """Env steps/s (random actions, resets included): one env, and two in subprocesses
+    (gymnasium's AsyncVectorEnv), beside the raw physics rate of the same crane."""
+    import crane_gym
+
+    return {env_id: _bench_one_env(env_id, steps, repeat) for env_id in crane_gym.ENV_IDS}
+
+
 def run(target: str, states: int, repeat: int) -> dict[str, Any]:
     if states < 1 or repeat < 1:
         raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
@@ -106,6 +147,8 @@ def run(target: str, states: int, repeat: int) -> dict[str, Any]:
         return bench_stability(states, repeat)
     if target == "sim":
         return bench_sim(states, repeat)
+    if target == "env":
+        return bench_env(states, repeat)
     raise ValueError(f"unknown bench target {target!r}")
 
 

@@ -229,10 +229,23 @@ def cmd_validate_all(args: argparse.Namespace) -> None:
         print(f"wrote {path}")
 
 
+def cmd_record(args: argparse.Namespace) -> None:
+    from crane_gym.recording import record
+
+    if args.steps < 1 or args.width < 16 or args.height < 16:
+        raise CliError("--steps must be >= 1 and --width, --height >= 16")
+    result = record(args.env, args.policy, Path(args.out), args.seed, args.steps, args.width, args.height)
+    print(
+        json.dumps(result)
+        if args.json
+        else f"wrote {result['out']}: {result['steps']} steps, return {result['return']:.2f}, end: {result['end']}"
+    )
+
+
 def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym import bench
 
-    states = args.states or {"stability": 10_000, "sim": 2_400}[args.target]
+    states = args.states or {"stability": 10_000, "sim": 2_400, "env": 2_400}[args.target]
     results = bench.run(args.target, states=states, repeat=args.repeat)
     print(json.dumps(results) if args.json else bench.format_results(results))
 
@@ -311,10 +324,27 @@ def build_parser() -> argparse.ArgumentParser:
     _add_crane_args(p)
     p.set_defaults(func=cmd_validate_all)
 
-    p = sub.add_parser("bench", help="speed figures")
-    p.add_argument("target", choices=("stability", "sim"))
+    p = sub.add_parser("record", help="record an episode as a GIF or MP4")
+    p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4")
     p.add_argument(
-        "--states", type=int, default=None, help="stability: batch size (10000); sim: physics steps per timing (2400)"
+        "--policy",
+        default="random",
+        help="random, or model:PATH (a saved PPO; loading unpickles it: trusted files only)",
+    )
+    p.add_argument(
+        "--env", default="MobileBoomCrane-v0", choices=("MobileBoomCrane-v0", "MobileBoomCraneDoublePendulum-v0")
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--steps", type=int, default=720, help="at most this many control steps")
+    p.add_argument("--width", type=int, default=480)
+    p.add_argument("--height", type=int, default=360)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_record)
+
+    p = sub.add_parser("bench", help="speed figures")
+    p.add_argument("target", choices=("stability", "sim", "env"))
+    p.add_argument(
+        "--states", type=int, default=None, help="stability: batch size (10000); sim, env: steps per timing (2400)"
     )
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
     p.add_argument("--json", action="store_true")

@@ -48,21 +48,80 @@ class CraneBody:
     masses: tuple[int, ...]  #: hook (double only) and payload links
 
 
+def _add_visuals(
+    client: BulletClient, p: CraneParams, add, cart: int, wheels: tuple[int, ...], boom: int, masses: tuple[int, ...]
+) -> None:
+    """Shapes for the camera, each on a massless fixed link placed where it belongs."""
+
+    def shape(kind: int, colour: str, **kw) -> int:
+        return client.createVisualShape(kind, rgbaColor=COLOURS[colour], **kw)
+
+    fixed = pb.JOINT_FIXED
+    add(
+        0.0,
+        cart,
+        fixed,
+        (0, 0, 1),
+        pos=(0.0, 0.0, 2 * p.r),
+        look=shape(pb.GEOM_BOX, "cart", halfExtents=[p.l_c / 2, p.b_c / 2, 0.04]),
+    )
+    for w in wheels:
+        add(0.0, w, fixed, (0, 0, 1), look=shape(pb.GEOM_SPHERE, "wheel", radius=p.r))
+    add(
+        0.0,
+        boom,
+        fixed,
+        (0, 0, 1),
+        pos=(p.l_b / 2, 0.0, 0.0),
+        look=shape(pb.GEOM_BOX, "boom", halfExtents=[p.l_b / 2, 0.03, 0.03]),
+    )
+    segments = (p.l1, p.l2) if p.is_double else (p.l,)
+    for link, length, colour in zip(
+        masses, segments, ("hook", "payload") if p.is_double else ("payload",), strict=True
+    ):
+        add(
+            0.0,
+            link,
+            fixed,
+            (0, 0, 1),
+            pos=(0.0, 0.0, -length / 2),
+            look=shape(pb.GEOM_CYLINDER, "cable", radius=0.006, length=length),
+        )
+        add(
+            0.0,
+            link,
+            fixed,
+            (0, 0, 1),
+            pos=(0.0, 0.0, -length),
+            look=shape(pb.GEOM_SPHERE, colour, radius=0.06 if colour == "payload" else 0.04),
+        )
+
+
 def point_inertia(mass: float) -> tuple[float, float, float]:
     return (mass * POINT_GYRATION_M**2,) * 3
 
 
-def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_mass: float) -> CraneBody:
-    """Create the ground plane and the crane in ``client``."""
+#: Colours (RGBA) of the rendered parts.
+COLOURS = {"cart": (0.35, 0.4, 0.5, 1), "wheel": (0.1, 0.1, 0.1, 1), "boom": (0.95, 0.7, 0.1, 1),
+           "cable": (0.05, 0.05, 0.05, 1), "hook": (0.3, 0.3, 0.3, 1), "payload": (0.85, 0.15, 0.1, 1)}  # fmt: skip
+
+
+def build_crane(
+    client: BulletClient, p: CraneParams, cfg: SimConfig, payload_mass: float, visual: bool = False
+) -> CraneBody:
+    """Create the ground plane and the crane in ``client``; ``visual`` adds shapes for
+    rendering (massless fixed links, which the physics does not feel)."""
     client.setGravity(0.0, 0.0, -p.g)
     client.setTimeStep(cfg.dt)
     client.setPhysicsEngineParameter(numSolverIterations=cfg.solver_iterations, deterministicOverlappingPairs=1)
-    ground = client.createMultiBody(0.0, client.createCollisionShape(pb.GEOM_PLANE))
+    ground = client.createMultiBody(0.0, client.createCollisionShape(pb.GEOM_PLANE))  # no visual: see render_rgb
     wheel_shape = client.createCollisionShape(pb.GEOM_SPHERE, radius=p.r)
 
     links: list[dict] = []
 
-    def add(mass, parent, joint, axis, pos=(0.0, 0.0, 0.0), com=(0.0, 0.0, 0.0), shape=-1, inertia=None) -> int:
+    def add(
+        mass, parent, joint, axis, pos=(0.0, 0.0, 0.0), com=(0.0, 0.0, 0.0), shape=-1, inertia=None, look=-1
+    ) -> int:
         links.append(
             {
                 "mass": mass,
@@ -73,6 +132,7 @@ def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_ma
                 "com": com,
                 "shape": shape,
                 "inertia": inertia,
+                "visual": look,
             }
         )
         return len(links) - 1
@@ -111,13 +171,15 @@ def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_ma
         payload = add(payload_mass, boom, SPHERICAL, (0, 0, 1), pos=(p.l_b, 0.0, 0.0), com=(0.0, 0.0, -p.l))
         masses = (payload,)
     links[payload]["inertia"] = point_inertia(payload_mass)
+    if visual:
+        _add_visuals(client, p, add, cart, wheels, boom, masses)
 
     n = len(links)
     body = client.createMultiBody(
         baseMass=0.0,
         linkMasses=[lk["mass"] for lk in links],
         linkCollisionShapeIndices=[lk["shape"] for lk in links],
-        linkVisualShapeIndices=[-1] * n,
+        linkVisualShapeIndices=[lk["visual"] for lk in links],
         linkPositions=[lk["pos"] for lk in links],
         linkOrientations=[(0.0, 0.0, 0.0, 1.0)] * n,
         linkInertialFramePositions=[lk["com"] for lk in links],
@@ -126,8 +188,12 @@ def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_ma
         linkJointTypes=[lk["joint"] for lk in links],
         linkJointAxis=[lk["axis"] for lk in links],
     )
+    # Bullet stores the links depth first, so a link added later under an earlier parent
+    # moves; PyBullet names link k of the list "link{k+1}", which maps the two orders.
+    at = {int(client.getJointInfo(body, j)[12].decode()[4:]) - 1: j for j in range(n)}
     client.changeDynamics(ground, -1, lateralFriction=0.0, rollingFriction=0.0, spinningFriction=0.0)
-    for j, lk in enumerate(links):
+    for k, lk in enumerate(links):
+        j = at[k]
         inertia = lk["inertia"] or (MASSLESS_KG * POINT_GYRATION_M**2,) * 3
         client.changeDynamics(
             body, j, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0, localInertiaDiagonal=inertia
@@ -147,12 +213,22 @@ def build_crane(client: BulletClient, p: CraneParams, cfg: SimConfig, payload_ma
     for w in wheels:
         client.changeDynamics(
             body,
-            w,
+            at[w],
             contactStiffness=p.stiff,
             contactDamping=p.damp,
             lateralFriction=0.0,
             rollingFriction=0.0,
             spinningFriction=0.0,
         )
-    cables = tuple(j for j, lk in enumerate(links) if lk["joint"] == SPHERICAL)
-    return CraneBody(body, ground, (x, y, yaw, slew, boom), (heave, pitch, cart), cart, wheels, boom, cables, masses)
+    cables = tuple(at[k] for k, lk in enumerate(links) if lk["joint"] == SPHERICAL)
+    return CraneBody(
+        body,
+        ground,
+        tuple(at[k] for k in (x, y, yaw, slew, boom)),
+        tuple(at[k] for k in (heave, pitch, cart)),
+        at[cart],
+        tuple(at[w] for w in wheels),
+        at[boom],
+        cables,
+        tuple(at[m] for m in masses),
+    )

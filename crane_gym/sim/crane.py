@@ -34,6 +34,8 @@ from crane_gym.stability.model import StabilityModel
 #: Position gain of the driven joints' motors: they track the integrated specified motion
 #: (velocity gain 1), so positions do not drift as they would under velocity control.
 DRIVE_POSITION_GAIN = 0.5
+#: Force/torque limit of the driven joints' motors [N, N m]: far above what they carry.
+DRIVE_FORCE = 1e5
 #: Physics steps run by ``reset`` before time 0: new contacts carry no force on the
 #: first step, which would otherwise read as lifted wheels.
 WARMUP_STEPS = 5
@@ -187,7 +189,9 @@ class CraneSim:
     >>> sim.close()
     """
 
-    def __init__(self, params: CraneParams, config: SimConfig | None = None, payload_mass: float = 1.0) -> None:
+    def __init__(
+        self, params: CraneParams, config: SimConfig | None = None, payload_mass: float = 1.0, visual: bool = False
+    ) -> None:
         self.params = params
         self.config = config or SimConfig()
         self._check_mass(payload_mass)
@@ -195,7 +199,9 @@ class CraneSim:
         self.steer_max = self.params.gamma_max if self.config.steer_max is None else self.config.steer_max
         with _silenced_c_stdout():  # PyBullet prints "argv[0]=" on connect, which would corrupt --json output
             self.client = BulletClient(connection_mode=pb.DIRECT)
-        self.ids: CraneBody = build_crane(self.client, params, self.config, payload_mass)
+        self.ids: CraneBody = build_crane(self.client, params, self.config, payload_mass, visual)
+        self._marker: int | None = None
+        self._wheel_slot = {link: i for i, link in enumerate(self.ids.wheels)}
         self.model = StabilityModel(params)
         self.bodies = DOUBLE_BODIES if params.is_double else SINGLE_BODIES
         self._body_masses = body_masses(params, payload_mass)
@@ -208,6 +214,17 @@ class CraneSim:
             pb.getLinkStates, self.ids.body, self._links, computeLinkVelocity=1, physicsClientId=cid
         )
         self._get_contacts = functools.partial(pb.getContactPoints, self.ids.body, self.ids.ground, physicsClientId=cid)
+        self._step_physics = functools.partial(pb.stepSimulation, physicsClientId=cid)
+        self._drive_motors = functools.partial(
+            pb.setJointMotorControlArray,
+            self.ids.body,
+            self.ids.driven,
+            pb.POSITION_CONTROL,
+            forces=[DRIVE_FORCE] * 5,
+            positionGains=[DRIVE_POSITION_GAIN] * 5,
+            velocityGains=[1.0] * 5,
+            physicsClientId=cid,
+        )
         self.drive = Drive()
         self.t = 0.0
 
@@ -338,24 +355,17 @@ class CraneSim:
         check_command(command, self.config)
         if not isinstance(substeps, int) or substeps < 1:
             raise ValueError(f"substeps: expected a positive integer, got {substeps!r}")
-        c, ids, d, cfg = self.client, self.ids, self.drive, self.config
-        l_c, forces = self.params.l_c, [1e5] * 5
+        d, cfg, l_c = self.drive, self.config, self.params.l_c
+        drive_motors, step_physics = self._drive_motors, self._step_physics
         least = 4
         for _ in range(substeps):
             d.advance(command, cfg, self.steer_max, l_c)
             vx, vy = d.centre_velocity_world()
-            targets = [vx, vy, d.yaw_rate(l_c), d.beta_dot, d.alpha_dot]
-            c.setJointMotorControlArray(
-                ids.body,
-                ids.driven,
-                pb.POSITION_CONTROL,
+            drive_motors(
                 targetPositions=[d.x, d.y, d.psi, d.beta, d.alpha],
-                targetVelocities=targets,
-                forces=forces,
-                positionGains=[DRIVE_POSITION_GAIN] * 5,
-                velocityGains=[1.0] * 5,
+                targetVelocities=[vx, vy, d.yaw_rate(l_c), d.beta_dot, d.alpha_dot],
             )
-            c.stepSimulation()
+            step_physics()
             if check_contacts:
                 least = min(least, self._wheels_in_contact())
         self.t += substeps * cfg.dt
@@ -363,9 +373,9 @@ class CraneSim:
 
     def _wheel_forces(self) -> list[float]:
         forces = [0.0, 0.0, 0.0, 0.0]
-        w0 = self.ids.wheels[0]
+        slot = self._wheel_slot
         for cp in self._get_contacts():
-            forces[cp[3] - w0] += cp[9]
+            forces[slot[cp[3]]] += cp[9]
         return forces
 
     def _wheels_in_contact(self) -> int:
@@ -477,6 +487,33 @@ class CraneSim:
         (D'Alembert). At rest it equals the static analytic margin."""
         config = Configuration(self.bodies, state.positions, state.tip)
         return self.model.evaluate(config, self.payload_mass, state.accelerations, xp=math)
+
+    # ------------------------------------------------------------------ rendering
+    def set_marker(self, xy: tuple[float, float], radius: float) -> None:
+        """Show a flat green disc on the ground at world ``xy`` (the delivery target)."""
+        c = self.client
+        if self._marker is None:
+            look = c.createVisualShape(pb.GEOM_CYLINDER, radius=radius, length=0.01, rgbaColor=(0.1, 0.7, 0.2, 0.8))
+            self._marker = c.createMultiBody(baseMass=0.0, baseVisualShapeIndex=look)
+        c.resetBasePositionAndOrientation(self._marker, (xy[0], xy[1], 0.005), (0.0, 0.0, 0.0, 1.0))
+
+    def render_rgb(self, width: int, height: int, distance: float = 4.5) -> np.ndarray:
+        """An RGB image (height, width, 3) from a camera that follows the cart from behind
+        and above (TinyRenderer: headless). Needs ``visual=True``. The ground is not drawn,
+        so a payload hanging below the ground plane (it collides with nothing) stays in view."""
+        c = self.client
+        (qx, _), (qy, _), (psi, _) = (s[:2] for s in self._get_joints()[:3])
+        view = c.computeViewMatrixFromYawPitchRoll(
+            cameraTargetPosition=(qx, qy, 0.8),
+            distance=distance,
+            yaw=math.degrees(psi) - 60.0,
+            pitch=-25.0,
+            roll=0.0,
+            upAxisIndex=2,
+        )
+        projection = c.computeProjectionMatrixFOV(fov=60.0, aspect=width / height, nearVal=0.1, farVal=60.0)
+        _, _, rgba, _, _ = c.getCameraImage(width, height, view, projection, renderer=pb.ER_TINY_RENDERER)
+        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
 
     def close(self) -> None:
         if self.client is not None:
