@@ -244,6 +244,7 @@ class MobileBoomCraneEnv(gym.Env):
             [self.limits.accel, self.limits.steer_rate, self.limits.slew_accel, self.limits.luff_accel]
         )
         self._figure = None
+        self.state: CraneState | None = None  #: the last state read (a shield filters from it)
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(
@@ -262,7 +263,7 @@ class MobileBoomCraneEnv(gym.Env):
         )
         alpha, beta = self._start_pose(rng, mass, options)
         heading = float(options["heading"]) if "heading" in options else float(rng.uniform(-math.pi, math.pi))
-        state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)
+        state = self.state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)
         self.task.reset(rng, state.payload_position[:2], options.get("target"))
         if self.render_mode is not None:
             self.sim.set_marker(tuple(self.task.target), self.task.success.tolerance)
@@ -281,7 +282,7 @@ class MobileBoomCraneEnv(gym.Env):
         clipped = np.clip(a, -1.0, 1.0)
         command = Command(*(clipped * self._scale).tolist())
         report = self.sim.step(command, self.frame_skip)
-        state = self.sim.state()
+        state = self.state = self.sim.state()
         margin = self.sim.margin(state).margin
         swing, swing_sq = _swing(state, self.params.is_double)
         step = Step(

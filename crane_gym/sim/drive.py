@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import ModuleType
 from typing import NamedTuple
 
 from crane_gym.params import CraneParams
@@ -113,7 +114,9 @@ def point_acceleration(
     )
 
 
-def boom_point_motion(drive: Drive, params: CraneParams, reaches: tuple[float, ...]) -> list[tuple[Vec3, Vec3]]:
+def boom_point_motion(
+    drive: Drive, params: CraneParams, reaches: tuple[float, ...], xp: ModuleType = math
+) -> list[tuple[Vec3, Vec3]]:
     """Relative velocity and acceleration (base frame) of the boom points at each reach
     L from the boom foot, r = B(beta) + L u(alpha, beta) (section 2), with the
     horizontal radius R = l_a2 + L cos(alpha) from the slew axis:
@@ -121,9 +124,11 @@ def boom_point_motion(drive: Drive, params: CraneParams, reaches: tuple[float, .
         r'  = L a' (-sa cb, -sa sb, ca) + R b' (-sb, cb, 0)
         r'' = -(L (a'' sa + a'^2 ca) + R b'^2) (cb, sb, 0) + (R b'' - 2 L sa a' b') (-sb, cb, 0)
               + L (a'' ca - a'^2 sa) z
+
+    The drive's fields may be numpy arrays (``xp=numpy``) for a batch of motions.
     """
     d = drive
-    ca, sa, cb, sb = math.cos(d.alpha), math.sin(d.alpha), math.cos(d.beta), math.sin(d.beta)
+    ca, sa, cb, sb = xp.cos(d.alpha), xp.sin(d.alpha), xp.cos(d.beta), xp.sin(d.beta)
     a1, a2, b1, b2 = d.alpha_dot, d.alpha_ddot, d.beta_dot, d.beta_ddot
     out = []
     for reach in reaches:

@@ -1,5 +1,6 @@
-"""Wrappers: the Safety-Gymnasium step API (and, with issue 5, the stability shield)."""
+"""Wrappers: the stability shield and the Safety-Gymnasium step API."""
 
 from crane_gym.wrappers.safety_api import SafetyGymnasiumStepAPI
+from crane_gym.wrappers.shield import SafetyFilter, ShieldReport, StabilityShield
 
-__all__ = ["SafetyGymnasiumStepAPI"]
+__all__ = ["SafetyFilter", "SafetyGymnasiumStepAPI", "ShieldReport", "StabilityShield"]
