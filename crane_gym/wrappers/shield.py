@@ -20,7 +20,7 @@ threshold. The prediction, from the current state:
   the rates the action leaves, braking toward rest at up to half the acceleration limits
   (base, slew, luff; steering held) must keep the margin too, at the start, middle and end
   of the slew and luff travel the braking takes, with the swing bound grown by the shift
-  of the swing's equilibrium. So speed that cannot be braked without
+  of the swing's equilibrium, and once stopped, at rest with the swing still ringing. So speed that cannot be braked without
   tipping is refused before it is reached.
 
 The predicted margin of an action is the smaller of the two; it is safe when at least
@@ -182,7 +182,11 @@ class SafetyFilter:
             # the amplitude is at most the old one plus the shift of the equilibrium
             amp_b = (abs(eq[0] - eq_b[0]) + amp[0], abs(eq[1] - eq_b[1]) + amp[1])
             worst = _minimum(worst, self._box_margin(brake, mass, accs_b, eq_b, amp_b))
-        return worst
+        # at rest after braking the swing rings about the vertical with what braking left
+        rest = Drive(v=0.0, gamma=s.gamma, beta=brake.beta, alpha=brake.alpha)
+        accs_r, _ = self._accelerations(rest)
+        amp_r = (amp_b[0] + abs(eq_b[0]), amp_b[1] + abs(eq_b[1]))
+        return _minimum(worst, self._box_margin(rest, mass, accs_r, (0.0, 0.0), amp_r))
 
     # ------------------------------------------------------------------ filtering
     def filter(self, s: CraneState, mass: float, action: Any) -> tuple[np.ndarray, ShieldReport]:
