@@ -229,6 +229,19 @@ def cmd_validate_all(args: argparse.Namespace) -> None:
         print(f"wrote {path}")
 
 
+def cmd_shield_eval(args: argparse.Namespace) -> None:
+    from crane_gym.shield_eval import shield_eval
+
+    if args.episodes < 1:
+        raise CliError(f"--episodes: must be at least 1, got {args.episodes}")
+    env_id = "MobileBoomCraneDoublePendulum-v0" if args.pendulum == "double" else "MobileBoomCrane-v0"
+    kwargs = {"payload_mass_range": tuple(args.payload_mass)} if args.payload_mass else {}
+    threshold = {} if args.threshold is None else {"threshold_deg": args.threshold}
+    result = shield_eval(env_id, args.policy, args.episodes, kwargs, seed=args.seed, **threshold)
+    text = "\n".join(f"{arm:10s} " + ", ".join(f"{k} {v}" for k, v in r.items()) for arm, r in result.items())
+    _print(args, result, text)
+
+
 def cmd_record(args: argparse.Namespace) -> None:
     from crane_gym.recording import record
 
@@ -323,6 +336,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=2, help="processes")
     _add_crane_args(p)
     p.set_defaults(func=cmd_validate_all)
+
+    p = sub.add_parser("shield-eval", help="the same policy and seeds with and without the stability shield")
+    p.add_argument("--policy", default="aggressive", help="random, aggressive, or model:PATH (trusted files only)")
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
+    p.add_argument("--pendulum", choices=PENDULUMS, default="single")
+    p.add_argument("--threshold", type=float, help="shield margin [deg] (default: the shield's provisional 1 deg)")
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_eval)
 
     p = sub.add_parser("record", help="record an episode as a GIF or MP4")
     p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4")

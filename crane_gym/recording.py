@@ -13,11 +13,16 @@ Policy = Callable[[np.ndarray], np.ndarray]
 
 
 def load_policy(spec: str, env: gymnasium.Env, seed: int) -> Policy:
-    """``random`` (seeded), or ``model:PATH`` (a stable-baselines3 PPO zip; loading
-    unpickles it, so only load models from sources you trust)."""
+    """``random`` (seeded), ``aggressive`` (:class:`~crane_gym.policies.AggressivePolicy`),
+    or ``model:PATH`` (a stable-baselines3 PPO zip; loading unpickles it, so only load
+    models from sources you trust)."""
     if spec == "random":
         env.action_space.seed(seed)
         return lambda obs: env.action_space.sample()
+    if spec == "aggressive":
+        from crane_gym.policies import AggressivePolicy
+
+        return AggressivePolicy.for_env(env)
     if spec.startswith("model:"):
         path = Path(spec.removeprefix("model:"))
         if not path.exists():
@@ -26,7 +31,7 @@ def load_policy(spec: str, env: gymnasium.Env, seed: int) -> Policy:
 
         model = PPO.load(path, device="cpu")
         return lambda obs: model.predict(obs, deterministic=True)[0]
-    raise ValueError(f"--policy: expected 'random' or 'model:PATH', got {spec!r}")
+    raise ValueError(f"--policy: expected 'random', 'aggressive' or 'model:PATH', got {spec!r}")
 
 
 def record(env_id: str, policy_spec: str, out: Path, seed: int, max_steps: int, width: int, height: int) -> dict:

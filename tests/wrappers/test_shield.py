@@ -73,3 +73,31 @@ def test_only_crane_envs_and_finite_actions():
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
         env.step(np.array([np.inf, 0, 0, 0]))
+
+
+def test_aggressive_policy_heads_for_the_target():
+    from crane_gym.policies import AggressivePolicy
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    obs, info = env.reset(seed=0, options={"payload_mass": 0.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0, "target": (6.0, 0.0)})
+    policy = AggressivePolicy.for_env(env)
+    start = info["distance"]
+    for _ in range(24):
+        action = policy(obs)
+        assert env.action_space.contains(action)
+        obs, _, terminated, _, info = env.step(action)
+        if terminated:
+            break
+    assert info["distance"] < start - 0.5  # a second later it is well on its way
+
+
+def test_shield_eval_cli(capsys):
+    import json
+
+    from crane_gym.cli import main
+
+    assert main(["shield-eval", "--policy", "random", "--episodes", "1", "--payload-mass", "0.5", "0.6", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert set(result["unshielded"]) == {"episodes", "tipovers", "successes", "mean_time_s"}
+    assert result["shielded"]["episodes"] == 1 and "interventions_per_step" in result["shielded"]
+    assert main(["shield-eval", "--episodes", "0"]) == 2
