@@ -79,7 +79,9 @@ def test_aggressive_policy_heads_for_the_target():
     from crane_gym.policies import AggressivePolicy
 
     env = gymnasium.make("MobileBoomCrane-v0")
-    obs, info = env.reset(seed=0, options={"payload_mass": 0.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0, "target": (6.0, 0.0)})
+    obs, info = env.reset(
+        seed=0, options={"payload_mass": 0.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0, "target": (6.0, 0.0)}
+    )
     policy = AggressivePolicy.for_env(env)
     start = info["distance"]
     for _ in range(24):
