@@ -27,7 +27,7 @@ from multiprocessing import Pool
 
 from crane_gym.params import CraneParams
 from crane_gym.sim import CraneSim, SimConfig
-from crane_gym.stability import StabilityModel, make_motion, max_payload, worst_beta_max_payload
+from crane_gym.stability import Motion, StabilityModel, make_motion, max_payload, worst_beta_max_payload
 from crane_gym.validation import manoeuvres as mv
 from crane_gym.validation.runner import run, simulated_max_payload
 
@@ -73,7 +73,7 @@ class Case:
         if not 0.0 <= self.alpha_deg <= 80.0:
             raise ValueError(f"--alpha: must lie in [0, 80] deg, got {self.alpha_deg}")
 
-    def analytic_motion(self):
+    def analytic_motion(self) -> Motion:
         if self.motion == "straight":
             return make_motion("straight", accel=self.accel)
         if self.motion == "circular":
