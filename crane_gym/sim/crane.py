@@ -31,9 +31,10 @@ from crane_gym.stability.geometry import DOUBLE_BODIES, SINGLE_BODIES, Configura
 from crane_gym.stability.margin import MarginResult
 from crane_gym.stability.model import StabilityModel
 
-#: Position gain of the driven joints' motors: they track the integrated specified motion
-#: (velocity gain 1), so positions do not drift as they would under velocity control.
-DRIVE_POSITION_GAIN = 0.5
+#: Position gain of the driven joints' motors. They track the specified motion's velocity
+#: (gain 1) and pull out the drift from where the joints should be at the start of the step
+#: (a target at the step's end would add kp * v to the velocity and spike the acceleration).
+DRIVE_POSITION_GAIN = 1.0
 #: Force/torque limit of the driven joints' motors [N, N m]: far above what they carry.
 DRIVE_FORCE = 1e5
 #: Physics steps run by ``reset`` before time 0: new contacts carry no force on the
@@ -359,12 +360,11 @@ class CraneSim:
         drive_motors, step_physics = self._drive_motors, self._step_physics
         least = 4
         for _ in range(substeps):
+            now = [d.x, d.y, d.psi, d.beta, d.alpha]  # where the joints should be at the step's start
             d.advance(command, cfg, self.steer_max, l_c)
             vx, vy = d.centre_velocity_world()
-            drive_motors(
-                targetPositions=[d.x, d.y, d.psi, d.beta, d.alpha],
-                targetVelocities=[vx, vy, d.yaw_rate(l_c), d.beta_dot, d.alpha_dot],
-            )
+            drive_motors(targetPositions=now, targetVelocities=[vx, vy, d.yaw_rate(l_c), d.beta_dot, d.alpha_dot])
+
             step_physics()
             if check_contacts:
                 least = min(least, self._wheels_in_contact())

@@ -41,8 +41,10 @@ def test_full_throttle_with_a_heavy_payload_is_held_back():
     assert info.get("termination_reason") != "bucking" and info["shield"]["intervened"]
 
 
-@pytest.mark.xfail(strict=True, reason="uncalibrated threshold: a hard slew toward the side still bucks (issue 5)")
 def test_hard_slew_with_a_heavy_payload_is_held_back():
+    unshielded = gymnasium.make("MobileBoomCrane-v0")
+    unshielded.reset(seed=0, options=DANGER)
+    assert run(unshielded, [0.0, 0.0, 1.0, 0.0]).get("termination_reason") == "bucking"
     shielded = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
     shielded.reset(seed=0, options=DANGER)
     assert run(shielded, [0.0, 0.0, 1.0, 0.0]).get("termination_reason") != "bucking"
