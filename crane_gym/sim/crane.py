@@ -361,9 +361,8 @@ class CraneSim:
         least = 4
         for _ in range(substeps):
             now = [d.x, d.y, d.psi, d.beta, d.alpha]  # where the joints should be at the step's start
-            d.advance(command, cfg, self.steer_max, l_c)
-            vx, vy = d.centre_velocity_world()
-            drive_motors(targetPositions=now, targetVelocities=[vx, vy, d.yaw_rate(l_c), d.beta_dot, d.alpha_dot])
+            vx, vy, psi_dot = d.advance(command, cfg, self.steer_max, l_c)
+            drive_motors(targetPositions=now, targetVelocities=[vx, vy, psi_dot, d.beta_dot, d.alpha_dot])
 
             step_physics()
             if check_contacts:

@@ -59,8 +59,9 @@ class Drive:
     beta_ddot: float = 0.0
     alpha_ddot: float = 0.0
 
-    def advance(self, cmd: Command, cfg: SimConfig, steer_max: float, l_c: float) -> None:
-        """One semi-implicit Euler step of ``cfg.dt`` under ``cmd`` with the limits."""
+    def advance(self, cmd: Command, cfg: SimConfig, steer_max: float, l_c: float) -> tuple[float, float, float]:
+        """One semi-implicit Euler step of ``cfg.dt`` under ``cmd`` with the limits; returns
+        the world velocity (x', y', psi') of the cart centre it moved with (the motor targets)."""
         dt = cfg.dt
         v = min(max(self.v + cmd.accel * dt, -cfg.speed_max), cfg.speed_max)
         gamma = min(max(self.gamma + cmd.steer_rate * dt, -steer_max), steer_max)
@@ -76,10 +77,12 @@ class Drive:
         self.beta_ddot, self.alpha_ddot = (beta_dot - self.beta_dot) / dt, (alpha_dot - self.alpha_dot) / dt
         self.v, self.gamma, self.beta_dot, self.alpha_dot, self.alpha = v, gamma, beta_dot, alpha_dot, alpha
         vx, vy = self.centre_velocity_world()
+        psi_dot = self.yaw_rate(l_c)
         self.x += vx * dt
         self.y += vy * dt
-        self.psi += self.yaw_rate(l_c) * dt
+        self.psi += psi_dot * dt
         self.beta += beta_dot * dt
+        return vx, vy, psi_dot
 
     def yaw_rate(self, l_c: float) -> float:
         return self.v * math.sin(self.gamma) / l_c

@@ -31,23 +31,15 @@ def test_a_safe_action_passes_unchanged():
     assert set(report) == {"intervened", "proposed", "executed", "correction", "predicted_margin_deg", "infeasible"}
 
 
-def test_full_throttle_with_a_heavy_payload_is_held_back():
+@pytest.mark.parametrize("action", [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]], ids=["full-throttle", "hard-slew"])
+def test_a_heavy_payload_is_held_back(action):
     unshielded = gymnasium.make("MobileBoomCrane-v0")
     unshielded.reset(seed=0, options=DANGER)
-    assert run(unshielded, [1.0, 0.0, 0.0, 0.0]).get("termination_reason") == "bucking"
+    assert run(unshielded, action).get("termination_reason") == "bucking"
     shielded = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
     shielded.reset(seed=0, options=DANGER)
-    info = run(shielded, [1.0, 0.0, 0.0, 0.0])
+    info = run(shielded, action)
     assert info.get("termination_reason") != "bucking" and info["shield"]["intervened"]
-
-
-def test_hard_slew_with_a_heavy_payload_is_held_back():
-    unshielded = gymnasium.make("MobileBoomCrane-v0")
-    unshielded.reset(seed=0, options=DANGER)
-    assert run(unshielded, [0.0, 0.0, 1.0, 0.0]).get("termination_reason") == "bucking"
-    shielded = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
-    shielded.reset(seed=0, options=DANGER)
-    assert run(shielded, [0.0, 0.0, 1.0, 0.0]).get("termination_reason") != "bucking"
 
 
 def test_batched_prediction_equals_one_by_one_and_is_deterministic():
