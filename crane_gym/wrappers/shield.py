@@ -20,11 +20,12 @@ threshold. The prediction, from the current state:
   the rates the action leaves, braking toward rest at up to half the acceleration limits
   (base, slew, luff; steering held) must keep the margin too, at the start, middle and end
   of the slew and luff travel the braking takes, with the swing bound grown by the shift
-  of the swing's equilibrium, and once stopped, at rest with the swing still ringing. So speed that cannot be braked without
-  tipping is refused before it is reached.
+  of the swing's equilibrium, and once stopped, at rest with the swing still ringing. So
+  speed that cannot be braked without tipping is refused before it is reached.
 
-The predicted margin of an action is the smaller of the two; it is safe when at least
-the threshold. Candidate search (only when the proposed action is unsafe): the proposed
+The predicted margin of an action is the smallest of these; it is safe when at least
+the threshold. Known gap (issue 5 notes): abrupt changes of acceleration unload a light
+wheel dynamically, which this quasi-static prediction does not see. Candidate search (only when the proposed action is unsafe): the proposed
 action scaled toward zero and a grid of 5^4 actions, evaluated in one numpy call; the
 nearest safe one (Euclidean, normalized actions) is executed; if none is, the smallest
 of the most stable ones, with ``infeasible`` set.
