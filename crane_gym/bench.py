@@ -100,20 +100,38 @@ def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
     return out
 
 
-def _bench_one_env(env_id: str, steps: int, repeat: int) -> dict[str, float]:
-    import gymnasium
-
-    env = gymnasium.make(env_id)
-    env.reset(seed=0)
-    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, 4)).astype(np.float32)  # drawn outside the timing
+def _env_rate(env: Any, actions: np.ndarray, repeat: int) -> tuple[float, float]:
+    """Steps/s over ``actions`` (resets included) and the shield's interventions per step."""
+    counts = {"steps": 0, "interventions": 0}
 
     def run_env() -> None:
+        env.reset(seed=0)
         for a in actions:
-            _, _, terminated, truncated, _ = env.step(a)
+            _, _, terminated, truncated, info = env.step(a)
+            counts["steps"] += 1
+            counts["interventions"] += bool(info.get("shield", {}).get("intervened"))
             if terminated or truncated:
                 env.reset()
 
-    env_rate = steps / _best(run_env, 1, repeat)
+    return len(actions) / _best(run_env, 1, repeat), counts["interventions"] / counts["steps"]
+
+
+def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[str, float]:
+    import gymnasium
+
+    env = gymnasium.make(env_id)
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, 4)).astype(np.float32)  # drawn outside the timing
+    env_rate, _ = _env_rate(env, actions, repeat)
+    shielded = {}
+    if shield:
+        from crane_gym.wrappers import StabilityShield
+
+        shielded_rate, interventions = _env_rate(StabilityShield(gymnasium.make(env_id)), actions, repeat)
+        shielded = {
+            "shielded_env_steps_per_s": shielded_rate,
+            "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
+            "shield_interventions_per_step": interventions,
+        }
     frame_skip, sim = env.unwrapped.frame_skip, env.unwrapped.sim
     sim.reset(0.5, math.pi, payload_mass=0.5)
     raw = _best(lambda: [sim.client.stepSimulation() for _ in range(steps)], 1, repeat) / steps  # bare PyBullet
@@ -129,18 +147,20 @@ def _bench_one_env(env_id: str, steps: int, repeat: int) -> dict[str, float]:
         "async_2_envs_steps_per_s": vec_rate,
         "raw_physics_steps_per_s": 1.0 / raw,
         "env_rate_over_physics_rate_per_frame_skip": env_rate * frame_skip * raw,
+        **shielded,
     }
 
 
-def bench_env(steps: int, repeat: int) -> dict[str, Any]:
+def bench_env(steps: int, repeat: int, shield: bool = False) -> dict[str, Any]:
     """Env steps/s (random actions, resets included): one env, and two in subprocesses
-    (gymnasium's AsyncVectorEnv), beside the raw physics rate of the same crane."""
+    (gymnasium's AsyncVectorEnv), beside the raw physics rate of the same crane; with
+    ``shield`` also through :class:`~crane_gym.wrappers.StabilityShield`."""
     import crane_gym
 
-    return {env_id: _bench_one_env(env_id, steps, repeat) for env_id in crane_gym.ENV_IDS}
+    return {env_id: _bench_one_env(env_id, steps, repeat, shield) for env_id in crane_gym.ENV_IDS}
 
 
-def run(target: str, states: int, repeat: int) -> dict[str, Any]:
+def run(target: str, states: int, repeat: int, shield: bool = False) -> dict[str, Any]:
     if states < 1 or repeat < 1:
         raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
     if target == "stability":
@@ -148,7 +168,7 @@ def run(target: str, states: int, repeat: int) -> dict[str, Any]:
     if target == "sim":
         return bench_sim(states, repeat)
     if target == "env":
-        return bench_env(states, repeat)
+        return bench_env(states, repeat, shield)
     raise ValueError(f"unknown bench target {target!r}")
 
 

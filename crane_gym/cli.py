@@ -259,7 +259,9 @@ def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym import bench
 
     states = args.states or {"stability": 10_000, "sim": 2_400, "env": 2_400}[args.target]
-    results = bench.run(args.target, states=states, repeat=args.repeat)
+    if args.shield and args.target != "env":
+        raise CliError("--shield: only with 'bench env'")
+    results = bench.run(args.target, states=states, repeat=args.repeat, shield=args.shield)
     print(json.dumps(results) if args.json else bench.format_results(results))
 
 
@@ -370,6 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--states", type=int, default=None, help="stability: batch size (10000); sim, env: steps per timing (2400)"
     )
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
+    p.add_argument("--shield", action="store_true", help="env: also time the env through the stability shield")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)
     return parser

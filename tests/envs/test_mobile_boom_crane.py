@@ -195,6 +195,8 @@ def test_record_cli_writes_a_gif(tmp_path, capsys):
 def test_bench_env_prints_figures(capsys):
     from crane_gym.cli import main
 
-    assert main(["bench", "env", "--states", "20", "--repeat", "1", "--json"]) == 0
+    assert main(["bench", "env", "--states", "20", "--repeat", "1", "--shield", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["MobileBoomCrane-v0"]["env_steps_per_s"] > 0
+    assert data["MobileBoomCrane-v0"]["shielded_env_steps_per_s"] > 0
+    assert main(["bench", "sim", "--shield"]) == 2
