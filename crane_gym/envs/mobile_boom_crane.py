@@ -11,10 +11,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from crane_gym.configio import ConfigError, as_float
+from crane_gym.configio import ConfigError, as_float, reject_unknown
 from crane_gym.params import CraneParams
 from crane_gym.sim import Command, CraneSim, CraneState, SimConfig
 from crane_gym.stability import StabilityModel
+from crane_gym.stability.swing import cable_deflection
 from crane_gym.tasks import DeliveryTask, RewardWeights, Step, SuccessCriteria
 
 #: Bound of every (scaled) observation entry; values beyond are clipped.
@@ -68,11 +69,7 @@ def _typed(cls: type, value: Any, name: str) -> Any:
     if isinstance(value, cls):
         return value
     if isinstance(value, dict):
-        unknown = set(value) - {f.name for f in fields(cls)}
-        if unknown:
-            raise ConfigError(
-                f"{name}.{sorted(unknown)[0]}", f"unknown key (allowed: {', '.join(f.name for f in fields(cls))})"
-            )
+        reject_unknown(value, [f.name for f in fields(cls)], name)
         return cls(**value)
     raise ConfigError(name, f"expected a {cls.__name__} or a mapping, got {type(value).__name__}")
 
@@ -392,8 +389,8 @@ class MobileBoomCraneEnv(gym.Env):
 
 def _swing(s: CraneState, double: bool) -> tuple[float, float]:
     """Largest segment deflection from the vertical and the sum of squared swing angles."""
-    first = math.acos(max(-1.0, min(1.0, math.cos(s.phi) * math.cos(s.theta))))
+    first = cable_deflection(s.phi, s.theta)
     if not double:
         return first, s.phi**2 + s.theta**2
-    second = math.acos(max(-1.0, min(1.0, math.cos(s.phi2) * math.cos(s.theta2))))
+    second = cable_deflection(s.phi2, s.theta2)
     return max(first, second), s.phi**2 + s.theta**2 + s.phi2**2 + s.theta2**2

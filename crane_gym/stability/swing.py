@@ -6,6 +6,7 @@ functions accept floats or numpy arrays.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -45,6 +46,12 @@ def luff_swing(rate: Any, l_b: float, l: float, g: float) -> Any:
     if np.any(l * w2 >= g):
         raise ValueError(f"rate: luffing at {np.max(rate):.3g} rad/s reaches the pendulum frequency sqrt(g/l)")
     return l_b * w2 / (g - l * w2) * (rate / np.sqrt(g / l) + 1.0)
+
+
+def cable_deflection(phi: float, theta: float) -> float:
+    """Angle [rad] between a cable at swing (phi, theta) (section 2) and the frame's vertical:
+    acos(cos phi cos theta)."""
+    return math.acos(max(-1.0, min(1.0, math.cos(phi) * math.cos(theta))))
 
 
 def swing_components(angle: Any, ex: Any, ey: Any) -> tuple[Any, Any]:

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from crane_gym.sim import ZERO_COMMAND, CraneSim
+from crane_gym.stability.swing import cable_deflection
 from crane_gym.validation.manoeuvres import Manoeuvre
 
 #: Seconds at rest before a manoeuvre starts (a static over-limit payload bucks here).
@@ -38,7 +38,7 @@ def run(
             report = sim.step(command, k)
             n -= k
             state = sim.state()
-            swing = max(swing, math.acos(max(-1.0, min(1.0, math.cos(state.phi) * math.cos(state.theta)))))
+            swing = max(swing, cable_deflection(state.phi, state.theta))
             lifted = lifted or state.wheel_lift
             if report.bucked and t_bucking is None:
                 t_bucking = sim.t - t0
