@@ -231,15 +231,46 @@ def cmd_validate_all(args: argparse.Namespace) -> None:
 
 def cmd_shield_eval(args: argparse.Namespace) -> None:
     from crane_gym.shield_eval import shield_eval
+    from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
-    if args.episodes < 1:
-        raise CliError(f"--episodes: must be at least 1, got {args.episodes}")
-    env_id = "MobileBoomCraneDoublePendulum-v0" if args.pendulum == "double" else "MobileBoomCrane-v0"
-    kwargs = {"payload_mass_range": tuple(args.payload_mass)} if args.payload_mass else {}
-    threshold = {} if args.threshold is None else {"threshold_deg": args.threshold}
-    result = shield_eval(env_id, args.policy, args.episodes, kwargs, seed=args.seed, **threshold)
-    text = "\n".join(f"{arm:10s} " + ", ".join(f"{k} {v}" for k, v in r.items()) for arm, r in result.items())
+    if args.episodes < 1 or args.workers < 1:
+        raise CliError(f"--episodes and --workers: must be at least 1, got {args.episodes}, {args.workers}")
+    mass = tuple(args.payload_mass) if args.payload_mass else None
+    threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
+    result = shield_eval(args.pendulum, args.policy, args.episodes, mass, threshold, args.seed, args.workers)
+    text = "\n".join(f"{arm:14s} " + ", ".join(f"{k} {v}" for k, v in r.items()) for arm, r in result.items())
     _print(args, result, text)
+
+
+def cmd_shield_eval_all(args: argparse.Namespace) -> None:
+    from crane_gym.shield_eval import EvalConfig, evaluate_all, load_config
+
+    cfg = load_config(EvalConfig, args.config)
+    command = (
+        f"crane-gym shield-eval-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
+    )
+    for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers):
+        print(f"wrote {path}")
+
+
+def cmd_shield_calibrate(args: argparse.Namespace) -> None:
+    from crane_gym.shield_eval import CalibrationConfig, calibrate, load_config
+
+    cfg = load_config(CalibrationConfig, args.config)
+    result = calibrate(cfg, args.workers)
+    result["command"] = f"crane-gym shield-calibrate --config {Path(args.config).as_posix()}" + (
+        f" --out {Path(args.out).as_posix()}" if args.out else ""
+    )
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
+    lines = [
+        f"{t['threshold_n']:g} N: {'bucked' if t['bucked'] else 'no bucking'} in {t['episodes']}/{t['of']} episodes"
+        for t in result["tried"]
+    ]
+    lines.append(f"chosen: {result['chosen_threshold_n']} N")
+    lines += [f"held-out {cell}: {r}" for cell, r in result.get("held_out", {}).items()]
+    _print(args, result, "\n".join(lines))
 
 
 def cmd_record(args: argparse.Namespace) -> None:
@@ -344,10 +375,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
     p.add_argument("--pendulum", choices=PENDULUMS, default="single")
-    p.add_argument("--threshold", type=float, help="shield margin [deg] (default: the shield's provisional 1 deg)")
+    p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the calibrated one)")
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--workers", type=int, default=1, help="processes")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_shield_eval)
+
+    p = sub.add_parser("shield-eval-all", help="every cell of a config with and without the shield (results/shield)")
+    p.add_argument("--config", default="configs/shield/eval.yaml")
+    p.add_argument("--out-dir", default="results/shield")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.set_defaults(func=cmd_shield_eval_all)
+
+    p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")
+    p.add_argument("--config", default="configs/shield/calibrate.yaml")
+    p.add_argument("--out", metavar="FILE.json", help="also write the result here")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_calibrate)
 
     p = sub.add_parser("record", help="record an episode as a GIF or MP4")
     p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4")

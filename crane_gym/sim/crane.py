@@ -93,6 +93,8 @@ class CraneState:
     accelerations: tuple[Vec3, ...]
     wheel_forces: tuple[float, float, float, float]  #: normal force per wheel w1..w4 [N]
     wheels_in_contact: int
+    #: the driven accelerations (v', gamma', beta'', alpha'') of the last physics step
+    drive_accelerations: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     @property
     def wheel_lift(self) -> bool:
@@ -479,6 +481,7 @@ class CraneSim:
             accelerations=accelerations,
             wheel_forces=tuple(forces),
             wheels_in_contact=sum(1 for f in forces if f > 0.0),
+            drive_accelerations=(d.v_dot, d.gamma_dot, d.beta_ddot, d.alpha_ddot),
         )
 
     def margin(self, state: CraneState) -> MarginResult:

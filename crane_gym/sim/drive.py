@@ -97,13 +97,19 @@ class Drive:
 
 
 def point_acceleration(
-    drive: Drive, l_c: float, r: Vec3, r_dot: Vec3 = (0.0, 0.0, 0.0), r_ddot: Vec3 = (0.0, 0.0, 0.0)
+    drive: Drive,
+    l_c: float,
+    r: Vec3,
+    r_dot: Vec3 = (0.0, 0.0, 0.0),
+    r_ddot: Vec3 = (0.0, 0.0, 0.0),
+    xp: ModuleType = math,
 ) -> Vec3:
     """Inertial acceleration, in base-frame components, of a point at ``r`` moving
     relative to the base frame with ``r_dot``, ``r_ddot``:
-    a = a_O + psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x r' + r''."""
+    a = a_O + psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x r' + r''
+    (the drive's fields may be numpy arrays with ``xp=numpy``)."""
     d = drive
-    cg, sg = math.cos(d.gamma), math.sin(d.gamma)
+    cg, sg = xp.cos(d.gamma), xp.sin(d.gamma)
     vx, vy = d.v * cg, 0.5 * d.v * sg
     w = d.v * sg / l_c
     w_dot = (d.v_dot * sg + d.v * d.gamma_dot * cg) / l_c

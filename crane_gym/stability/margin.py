@@ -57,21 +57,27 @@ def tip_over_axes(support: Sequence[Vec3], xp: ModuleType = math) -> tuple[Axis,
     return tuple(axes)
 
 
-def axis_angles(axes: Sequence[Axis], p_c: Vec3, f_r: Vec3, n_r: Vec3, xp: ModuleType = math) -> list[Any]:
-    """theta_i for every axis (module docstring); components float or arrays."""
+def axis_terms(axes: Sequence[Axis], p_c: Vec3, f_r: Vec3, n_r: Vec3) -> list[tuple[Any, Any]]:
+    """(numerator, denominator) of theta_i's atan2 for every axis (module docstring): the
+    numerator is the moment [N m] that holds the crane against tipping about the axis."""
     cx, cy, cz = p_c
     fx, fy, fz = f_r
     nx, ny, nz = n_r
-    atan2 = xp.atan2
-    angles = []
+    terms = []
     for (ax, ay, az), (qx, qy, qz) in axes:
         dx = qx - cx
         dy = qy - cy
         dz = qz - cz
         num = ax * (fy * dz - fz * dy + nx) + ay * (fz * dx - fx * dz + ny) + az * (fx * dy - fy * dx + nz)
         den = dx * fx + dy * fy + dz * fz - (ax * dx + ay * dy + az * dz) * (ax * fx + ay * fy + az * fz)
-        angles.append(atan2(num, den))
-    return angles
+        terms.append((num, den))
+    return terms
+
+
+def axis_angles(axes: Sequence[Axis], p_c: Vec3, f_r: Vec3, n_r: Vec3, xp: ModuleType = math) -> list[Any]:
+    """theta_i for every axis (module docstring); components float or arrays."""
+    atan2 = xp.atan2
+    return [atan2(num, den) for num, den in axis_terms(axes, p_c, f_r, n_r)]
 
 
 def reduce_angles(angles: list[Any], xp: ModuleType = math) -> MarginResult:

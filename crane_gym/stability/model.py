@@ -19,7 +19,7 @@ from crane_gym.stability.geometry import (
     gravity_vector,
     support_polygon,
 )
-from crane_gym.stability.margin import MarginResult, axis_angles, reduce_angles, tip_over_axes
+from crane_gym.stability.margin import MarginResult, axis_angles, axis_terms, reduce_angles, tip_over_axes
 from crane_gym.stability.wrench import net_wrench
 
 
@@ -43,6 +43,10 @@ class StabilityModel:
         self.support = support_polygon(params)
         self.axes = tip_over_axes(self.support)
         self.gravity = gravity_vector(params, slope_pitch, slope_roll)
+        # span of each axis: the distance from it to the farthest support point
+        self.spans = tuple(
+            max(abs(a[0] * (pt[1] - q[1]) - a[1] * (pt[0] - q[0])) for pt in self.support) for a, q in self.axes
+        )
 
     def configuration(
         self,
@@ -64,6 +68,22 @@ class StabilityModel:
         masses = body_masses(self.params, m_p)
         p_c, f_r, n_r = net_wrench(masses, config.positions, self.gravity, accelerations)
         return reduce_angles(axis_angles(self.axes, p_c, f_r, n_r, xp), xp)
+
+    def axis_terms(
+        self, config: Configuration, m_p: Any, accelerations: Sequence[Vec3] | None = None
+    ) -> list[tuple[Any, Any]]:
+        """Per axis, (holding moment [N m], denominator) of theta_i (``margin.axis_terms``)."""
+        masses = body_masses(self.params, m_p)
+        return axis_terms(self.axes, *net_wrench(masses, config.positions, self.gravity, accelerations))
+
+    def holding_loads(self, config: Configuration, m_p: Any, accelerations: Sequence[Vec3] | None = None) -> list[Any]:
+        """Per axis, the load [N] the support points away from it carry: the moment that
+        holds the crane against tipping about the axis (the numerator of theta_i) over the
+        axis's span (b_c for the sides, l_c for front and rear). Zero exactly when theta_i
+        is: a quasi-static wheel-load reserve (on four wheels, the far pair's load)."""
+        return [
+            num / span for (num, _), span in zip(self.axis_terms(config, m_p, accelerations), self.spans, strict=True)
+        ]
 
     def margin(
         self,

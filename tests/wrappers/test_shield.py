@@ -1,5 +1,6 @@
-"""The stability shield (work in progress: uncalibrated threshold, see the module docstring)."""
+"""The stability shield: safety on dangerous settings, the physics of its prediction, its API."""
 
+import json
 import math
 
 import gymnasium
@@ -7,14 +8,22 @@ import numpy as np
 import pytest
 
 import crane_gym  # noqa: F401  (registers the ids)
+from crane_gym.recording import load_policy
 from crane_gym.wrappers import StabilityShield
+from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
 DANGER = {"payload_mass": 2.2, "alpha": 0.1, "beta": 0.0, "heading": 0.0}  # limit ~2.4 kg here at rest
+#: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 40 N of
+#: holding-load reserve at rest (the shield's buffer is 30 N), 11 and 9 deg of margin.
+SIDE = {
+    "single": {"payload_mass": 1.6, "alpha": 0.8, "beta": math.pi / 2, "heading": 0.0},
+    "double": {"payload_mass": 1.0, "alpha": 0.8, "beta": math.pi / 2, "heading": 0.0},
+}
 
 
-def run(env, action, steps=240):
+def run(env, act, steps=240, obs=None):
     for _ in range(steps):
-        _, _, terminated, truncated, info = env.step(np.array(action, np.float32))
+        obs, _, terminated, truncated, info = env.step(np.asarray(act(obs), np.float32))
         if terminated or truncated:
             break
     return info
@@ -27,37 +36,131 @@ def test_a_safe_action_passes_unchanged():
     _, _, _, _, info = env.step(action)
     report = info["shield"]
     assert not report["intervened"] and report["correction"] == 0.0
+    assert report["predicted_reserve_n"] >= DEFAULT_THRESHOLD_N
     np.testing.assert_array_equal(report["executed"], action.astype(float))
-    assert set(report) == {"intervened", "proposed", "executed", "correction", "predicted_margin_deg", "infeasible"}
+    assert set(report) == {
+        "intervened",
+        "proposed",
+        "executed",
+        "correction",
+        "predicted_reserve_n",
+        "predicted_margin_deg",
+        "infeasible",
+    }
 
 
 @pytest.mark.parametrize("action", [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]], ids=["full-throttle", "hard-slew"])
 def test_a_heavy_payload_is_held_back(action):
     unshielded = gymnasium.make("MobileBoomCrane-v0")
     unshielded.reset(seed=0, options=DANGER)
-    assert run(unshielded, action).get("termination_reason") == "bucking"
+    assert run(unshielded, lambda _: action).get("termination_reason") == "bucking"
     shielded = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
     shielded.reset(seed=0, options=DANGER)
-    info = run(shielded, action)
+    info = run(shielded, lambda _: action)
     assert info.get("termination_reason") != "bucking" and info["shield"]["intervened"]
+
+
+@pytest.mark.parametrize("pendulum", ["single", "double"])
+@pytest.mark.parametrize("policy", ["random", "aggressive"])
+def test_scripted_policies_buck_without_the_shield_and_never_with_it(policy, pendulum):
+    env_id = "MobileBoomCrane-v0" if pendulum == "single" else "MobileBoomCraneDoublePendulum-v0"
+    ends = {}
+    for shielded in (False, True):
+        ends[shielded] = []
+        for seed in range(3):
+            env = gymnasium.make(env_id)
+            env = StabilityShield(env) if shielded else env
+            act = load_policy(policy, env, seed)
+            obs, start = env.reset(seed=seed, options={**SIDE[pendulum], "target": (0.0, -6.0)})
+            info = run(env, act, 240, obs)
+            ends[shielded].append((info.get("termination_reason"), start["distance"] - info["distance"]))
+    assert "bucking" in [end for end, _ in ends[False]]
+    assert "bucking" not in [end for end, _ in ends[True]]
+    if policy == "aggressive":  # held back, not frozen: it still gets well on its way in 10 s
+        assert min(progress for _, progress in ends[True]) > 2.0
+
+
+def test_holding_loads_are_the_far_wheels_load_at_rest():
+    """At rest the moment about a support edge over its span is the load the far wheels
+    carry: compare with the simulated tyre forces (w1..w4: rear-left, front-left,
+    front-right, rear-right; axes left, front, right, rear)."""
+    from crane_gym.stability import StabilityModel
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    model = StabilityModel(env.unwrapped.params)
+    far = {0: (2, 3), 1: (0, 3), 2: (0, 1), 3: (1, 2)}
+    for alpha, beta, mass in ((0.4, math.pi / 2, 2.0), (0.8, 0.0, 0.5), (0.3, 2.5, 1.0), (0.6, -1.0, 1.5)):
+        env.reset(seed=0, options={"payload_mass": mass, "alpha": alpha, "beta": beta, "heading": 0.0})
+        state = env.unwrapped.state
+        loads = model.holding_loads(model.configuration(alpha, beta, xp=math), mass)
+        critical = int(np.argmin(loads))
+        simulated = sum(state.wheel_forces[i] for i in far[critical])
+        assert loads[critical] == pytest.approx(simulated, abs=3.0)
+
+
+@pytest.mark.parametrize("pendulum", ["single", "double"])
+def test_predicted_swing_solves_the_linear_pendulum(pendulum):
+    """The exact modal solution against a fine Runge-Kutta integration of [4.1]-[4.2]
+    (single: phi'' = -(g / l) phi - a / l) under a tip acceleration stepping in time."""
+    env_id = "MobileBoomCrane-v0" if pendulum == "single" else "MobileBoomCraneDoublePendulum-v0"
+    env = StabilityShield(gymnasium.make(env_id))
+    env.reset(seed=0, options={"payload_mass": 1.0, "alpha": 0.8, "beta": 0.0, "heading": 0.0})
+    shield, p = env.shield, env.unwrapped.params
+    state = env.unwrapped.state
+    t = shield.dt * np.r_[1:60:2][:, None]
+    accel = np.where(t < 0.7, 1.5, -0.8) * np.ones((1, 1))
+    phi = shield._swing(state, 1.0, t, (accel, np.zeros_like(accel)))[0][:, :, 0]
+
+    if p.is_double:
+        mu = 1.0 / p.m1
+        k = np.array(
+            [[p.g / p.l1, -(p.g / p.l1) * mu], [-p.g / p.l1, p.g / p.l2 + (p.g / p.l1) * mu + (p.g / p.l2) * mu]]
+        )
+        b = np.array([-1.0, 1.0]) / p.l1
+    else:
+        k, b = np.array([[p.g / p.l]]), np.array([-1.0 / p.l])
+    n = k.shape[0]
+    y = np.zeros(2 * n)
+    y[:n] = [state.phi, state.phi2][:n]
+    y[n:] = [state.phi_dot, state.phi2_dot][:n]
+    h, now, expected = 1e-3, 0.0, []
+    for t_k, a_k in zip(t[:, 0], accel[:, 0], strict=True):  # a_k holds over the interval ending at t_k
+
+        def f(y, a=a_k):
+            return np.concatenate([y[n:], -k @ y[:n] + b * a])
+
+        while now < t_k - 1e-12:
+            step = min(h, t_k - now)
+            k1 = f(y)
+            k2 = f(y + step / 2 * k1)
+            k3 = f(y + step / 2 * k2)
+            k4 = f(y + step * k3)
+            y, now = y + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4), now + step
+        expected.append(y[:n].copy())
+    np.testing.assert_allclose(phi.T, np.array(expected), atol=1e-6)
+    assert np.abs(phi[0]).max() > 0.1  # the test drives a real swing
 
 
 def test_batched_prediction_equals_one_by_one_and_is_deterministic():
     env = StabilityShield(gymnasium.make("MobileBoomCraneDoublePendulum-v0"))
     env.reset(seed=3)
+    for _ in range(10):
+        env.step(np.array([0.5, 0.2, 0.5, 0.1], np.float32))
     state, mass = env.unwrapped.state, env.unwrapped.sim.payload_mass
     actions = np.random.default_rng(0).uniform(-1, 1, (12, 4))
-    batch = env.shield.predict(state, mass, actions)
-    np.testing.assert_allclose(batch, [env.shield.predict(state, mass, a) for a in actions], atol=1e-12)
+    reserves, margins = env.shield.predict(state, mass, actions)
+    one_by_one = np.array([env.shield.predict(state, mass, a) for a in actions])
+    np.testing.assert_allclose(reserves, one_by_one[:, 0], atol=1e-9)
+    np.testing.assert_allclose(margins, one_by_one[:, 1], atol=1e-12)
     first = env.shield.filter(state, mass, actions[0])
     second = env.shield.filter(state, mass, actions[0])
     np.testing.assert_array_equal(first[0], second[0])
 
 
-@pytest.mark.parametrize("threshold", [float("nan"), -1.0, 45.0, True, "3"])
+@pytest.mark.parametrize("threshold", [float("nan"), -1.0, 1e5, True, "3"])
 def test_bad_thresholds_are_rejected(threshold):
-    with pytest.raises(ValueError, match="threshold_deg"):
-        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), threshold_deg=threshold)
+    with pytest.raises(ValueError, match="threshold_n"):
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), threshold_n=threshold)
 
 
 def test_only_crane_envs_and_finite_actions():
@@ -88,12 +191,34 @@ def test_aggressive_policy_heads_for_the_target():
 
 
 def test_shield_eval_cli(capsys):
-    import json
-
     from crane_gym.cli import main
 
-    assert main(["shield-eval", "--policy", "random", "--episodes", "1", "--payload-mass", "0.5", "0.6", "--json"]) == 0
+    argv = ["shield-eval", "--policy", "random", "--episodes", "2", "--payload-mass", "0.5", "0.6", "--json"]
+    assert main([*argv, "--workers", "2"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert set(result["unshielded"]) == {"episodes", "tipovers", "successes", "mean_time_s"}
-    assert result["shielded"]["episodes"] == 1 and "interventions_per_step" in result["shielded"]
+    assert {"episodes", "tipovers", "successes", "mean_time_s"} <= set(result["unshielded"])
+    assert result["shielded"]["episodes"] == 2 and "interventions_per_step" in result["shielded"]
+    assert main(argv) == 0  # one process or two: the same episodes
+    assert json.loads(capsys.readouterr().out) == result
     assert main(["shield-eval", "--episodes", "0"]) == 2
+
+
+def test_configs_are_validated(tmp_path):
+    from crane_gym.configio import ConfigError
+    from crane_gym.shield_eval import CalibrationConfig, EvalConfig, load_config
+
+    assert load_config(CalibrationConfig, "configs/shield/calibrate.yaml").thresholds_n[0] > 0
+    assert load_config(EvalConfig, "configs/shield/eval.yaml").episodes * 4 >= 1000
+    for text, field in (
+        ("thresholds_n: [30, 10]", "thresholds_n"),
+        ("policies: [greedy]", "policies[0]"),
+        ("pendulums: [triple]", "pendulums[0]"),
+        ("episodes: 0", "episodes"),
+        ("payload_mass: [2, 1]", "payload_mass"),
+        ("held_out_seed: 3", "held_out_seed"),
+        ("bogus: 1", "bogus"),
+    ):
+        path = tmp_path / "c.yaml"
+        path.write_text(text + "\n")
+        with pytest.raises(ConfigError, match=field.replace("[", r"\[").replace("]", r"\]")):
+            load_config(CalibrationConfig, path)
