@@ -265,7 +265,9 @@ def cmd_shield_calibrate(args: argparse.Namespace) -> None:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
     lines = [
-        f"{t['threshold_n']:g} N: {'bucked' if t['bucked'] else 'no bucking'} in {t['episodes']}/{t['of']} episodes"
+        f"{t['threshold_n']:g} N: first bucking in episode {t['episodes']} of {t['of']}"
+        if t["bucked"]
+        else f"{t['threshold_n']:g} N: no bucking in {t['of']} episodes"
         for t in result["tried"]
     ]
     lines.append(f"chosen: {result['chosen_threshold_n']} N")

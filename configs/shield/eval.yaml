@@ -5,4 +5,4 @@ pendulums: [single, double]
 episodes: 250           # per cell and arm: 1000 shielded episodes in all
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range
 seed: 100000            # clear of the calibration and held-out seeds
-threshold_n: 30.0       # the buffer chosen by shield-calibrate (results/shield/calibration.json)
+threshold_n: 50.0       # the buffer chosen by shield-calibrate (results/shield/calibration.json)

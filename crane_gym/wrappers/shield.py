@@ -29,8 +29,11 @@ The prediction, from the current state, for every candidate action at once:
 * **Kick**: the step's first instant, with the change of commanded acceleration from the
   last physics step amplified by the overshoot of the crane's heave mode on its tyre
   springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the four
-  springs together (0.31 for the lab crane; a base-acceleration step in the simulation
-  overshoots its quasi-static wheel-load change by 17-25%).
+  springs together (0.31 for the lab crane; on four wheels a base-acceleration step in
+  the simulation overshoots its quasi-static wheel-load change by 17-25%). Known gap: on
+  three wheels (one lifted) the cart's pitch and roll couple, and a step can first move
+  a wheel load the other way (a +-2 m/s^2 step whose quasi-static change on the light
+  front wheel is +10 N dipped it by 32 N); the buffer absorbs this.
 * **Swing** (``_swing``): the linearized pendulum, single or double ([4.1]-[4.2], the
   double's two modes rather than the doc's one-line approximation), driven by the tip
   acceleration held over each interval and solved exactly mode by mode from the current
@@ -82,7 +85,7 @@ from crane_gym.stability.swing import double_pendulum_modes
 #: Holding-load reserve [N] the filter keeps (``StabilityModel.holding_loads``): chosen by
 #: ``crane-gym shield-calibrate``, the smallest with no bucking on the calibration seeds
 #: (results/shield/README.md).
-DEFAULT_THRESHOLD_N = 30.0
+DEFAULT_THRESHOLD_N = 50.0
 #: When no candidate is predicted safe, candidates this close [N] to the most stable one
 #: count as equally stable, and the one nearest to braking is executed.
 FALLBACK_TIE_N = 2.0
@@ -163,7 +166,8 @@ class SafetyFilter:
         a1 = np.clip(s.alpha_dot + cmd[:, 3] * dt, -lim.luff_rate_max, lim.luff_rate_max)
         brakes = BRAKING * np.array([lim.accel, lim.slew_accel, lim.luff_accel])
         stop = max(float(np.max(np.abs(r) / b)) for r, b in zip((v1, b1, a1), brakes, strict=True))
-        t = dt * np.r_[1, 1 : 2 + math.ceil((stop + ring) / dt) + STRIDE : STRIDE][:, None]  # kick, samples
+        # sample times: the kick, then the end of step 1, 1 + STRIDE, ... past rest + ring
+        t = dt * np.concatenate(([1], np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)))[:, None]
         tb = t - dt  # braking time so far
 
         def braked(rate: np.ndarray, brake: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -220,8 +224,8 @@ class SafetyFilter:
         for q0, q0_dot, acc in ((phi, phi_dot, a_tip[0]), (theta, theta_dot, a_tip[1])):
             y0 = (inverse @ q0 + 1j * (inverse @ q0_dot) / w)[:, None, None]
             y = big_c * (y0 + np.cumsum((1.0 - small_c) * gain[:, None, None] * acc / big_c, axis=1))
-            angles.append(np.tensordot(shapes, y.real, axes=1))
-            rates.append(np.tensordot(shapes, w[:, None, None] * y.imag, axes=1))
+            angles.append((shapes @ y.real.reshape(len(w), -1)).reshape(y.shape))
+            rates.append((shapes @ (w[:, None, None] * y.imag).reshape(len(w), -1)).reshape(y.shape))
         return [angles[0], angles[1], rates[0], rates[1]]
 
     def _cable_accelerations(self, mass: float, config: Any, swing: list[np.ndarray], a_tip: Vec3) -> tuple[Vec3, ...]:
@@ -334,6 +338,8 @@ class StabilityShield(gym.Wrapper):
         if a.shape != (4,) or not np.all(np.isfinite(a)):
             raise ValueError(f"action: expected 4 finite values, got {a.tolist()}")
         base = self.env.unwrapped
+        if base.state is None:
+            raise RuntimeError("StabilityShield: call reset() before step()")
         executed, report = self.shield.filter(base.state, base.sim.payload_mass, a)
         obs, reward, terminated, truncated, info = self.env.step(executed.astype(np.float32))
         info["shield"] = report.as_dict()

@@ -13,11 +13,11 @@ from crane_gym.wrappers import StabilityShield
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
 DANGER = {"payload_mass": 2.2, "alpha": 0.1, "beta": 0.0, "heading": 0.0}  # limit ~2.4 kg here at rest
-#: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 40 N of
-#: holding-load reserve at rest (the shield's buffer is 30 N), 11 and 9 deg of margin.
+#: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 60 N of
+#: holding-load reserve at rest (the shield's buffer is 50 N), 15 and 13 deg of margin.
 SIDE = {
-    "single": {"payload_mass": 1.6, "alpha": 0.8, "beta": math.pi / 2, "heading": 0.0},
-    "double": {"payload_mass": 1.0, "alpha": 0.8, "beta": math.pi / 2, "heading": 0.0},
+    "single": {"payload_mass": 1.6, "alpha": 1.0, "beta": math.pi / 2, "heading": 0.0},
+    "double": {"payload_mass": 1.0, "alpha": 1.0, "beta": math.pi / 2, "heading": 0.0},
 }
 
 
@@ -167,6 +167,8 @@ def test_only_crane_envs_and_finite_actions():
     with pytest.raises(TypeError, match="MobileBoomCraneEnv"):
         StabilityShield(gymnasium.make("CartPole-v1"))
     env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(4))
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
         env.step(np.array([np.inf, 0, 0, 0]))
