@@ -126,12 +126,20 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
     if shield:
         from crane_gym.wrappers import StabilityShield
 
-        shielded_rate, interventions = _env_rate(StabilityShield(gymnasium.make(env_id)), actions, repeat)
+        shielded_env = StabilityShield(gymnasium.make(env_id))
+        shielded_rate, interventions = _env_rate(shielded_env, actions, repeat)
+        # the prediction alone, from the state the run ended in: one action (every step)
+        # and the 81-action grid (the second stage of a search)
+        state, mass = shielded_env.unwrapped.state, shielded_env.unwrapped.sim.payload_mass
+        predict, grid = shielded_env.shield.predict, actions[:81]
         shielded = {
             "shielded_env_steps_per_s": shielded_rate,
             "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
             "shield_interventions_per_step": interventions,
+            "shield_predict_one_action_us": 1e6 * _best(lambda: predict(state, mass, actions[0]), 20, repeat),
+            "shield_predict_81_actions_us": 1e6 * _best(lambda: predict(state, mass, grid), 5, repeat),
         }
+        shielded_env.close()
     frame_skip, sim = env.unwrapped.frame_skip, env.unwrapped.sim
     sim.reset(0.5, math.pi, payload_mass=0.5)
     raw = _best(lambda: [sim.client.stepSimulation() for _ in range(steps)], 1, repeat) / steps  # bare PyBullet

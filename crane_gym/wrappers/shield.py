@@ -16,8 +16,8 @@ is safe when its predicted worst *holding-load reserve* is at least ``threshold_
 reserve and not the angle: what the prediction leaves out (the tyre springs' dynamic
 response, the bodies' rotational inertia) moves wheel loads by newtons, and the same
 10-20 N is 2 deg of margin with the centre of mass high and 10 deg with it low, so no
-angle buffer fits all poses (an angle buffer of 6 deg still let 5 of 8 random episodes
-buck). The worst force-angle margin is reported alongside, in degrees.
+angle buffer fits all poses (one-off: an angle buffer of 6 deg still let 5 of 8
+heavy-payload random episodes buck). The worst force-angle margin is reported alongside, in degrees.
 
 The prediction, from the current state, for every candidate action at once:
 
@@ -30,10 +30,11 @@ The prediction, from the current state, for every candidate action at once:
   last physics step amplified by the overshoot of the crane's heave mode on its tyre
   springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the four
   springs together (0.31 for the lab crane; on four wheels a base-acceleration step in
-  the simulation overshoots its quasi-static wheel-load change by 17-25%). Known gap: on
-  three wheels (one lifted) the cart's pitch and roll couple, and a step can first move
-  a wheel load the other way (a +-2 m/s^2 step whose quasi-static change on the light
-  front wheel is +10 N dipped it by 32 N); the buffer absorbs this.
+  the simulation overshoots its quasi-static wheel-load change by 17-25%, a one-off
+  measurement). Known gap: on three wheels (one lifted) the cart's pitch and roll
+  couple, and a step can first move a wheel load the other way (one-off: a +-2 m/s^2
+  step whose quasi-static change on the light front wheel is +10 N dipped it by 32 N);
+  the buffer absorbs this.
 * **Swing** (``_swing``): the linearized pendulum, single or double ([4.1]-[4.2], the
   double's two modes rather than the doc's one-line approximation), driven by the tip
   acceleration held over each interval and solved exactly mode by mode from the current
