@@ -54,7 +54,7 @@ def record(env_id: str, policy_spec: str, out: Path, seed: int, max_steps: int, 
     fps = env.metadata["render_fps"]
     env.close()
     out.parent.mkdir(parents=True, exist_ok=True)
-    _write(frames, out, fps)
+    write_frames(frames, out, fps)
     return {
         "out": str(out),
         "steps": steps,
@@ -63,7 +63,8 @@ def record(env_id: str, policy_spec: str, out: Path, seed: int, max_steps: int, 
     }
 
 
-def _write(frames: list[np.ndarray], out: Path, fps: int) -> None:
+def write_frames(frames: list[np.ndarray], out: Path, fps: int) -> None:
+    """Frames (RGB arrays) as an animated GIF (Pillow) or an MP4 (ffmpeg)."""
     if out.suffix.lower() == ".gif":
         from PIL import Image
 

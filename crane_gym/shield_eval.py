@@ -9,7 +9,7 @@ episode whatever the pool size.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass, fields
 from multiprocessing import Pool
 from pathlib import Path
@@ -33,7 +33,7 @@ class Job(NamedTuple):
 
 
 def run_episode(job: Job) -> dict[str, Any]:
-    """One episode: how it ended, its length, the shield's activity, the lowest margin."""
+    """One episode of ``job`` (:func:`play`)."""
     import gymnasium
 
     import crane_gym  # noqa: F401  (registers the ids in a fresh worker)
@@ -44,37 +44,56 @@ def run_episode(job: Job) -> dict[str, Any]:
     env = gymnasium.make(ENV_IDS[job.pendulum], **kwargs)
     if job.threshold_n is not None:
         env = StabilityShield(env, job.threshold_n)
-    act = load_policy(job.policy, env, job.seed)
-    obs, info = env.reset(seed=job.seed)
+    try:
+        return play(env, load_policy(job.policy, env, job.seed), job.seed)
+    finally:
+        env.close()
+
+
+def play(env: Any, act: Callable[[np.ndarray], Any], seed: int, frames: list | None = None) -> dict[str, Any]:
+    """One episode from ``reset(seed=seed)``: how it ended, its length and return, the
+    shield's activity (if shielded), the lowest margin; rendered frames appended to
+    ``frames`` if given."""
+    obs, info = env.reset(seed=seed)
+    if frames is not None:
+        frames.append(env.render())
     steps = interventions = infeasible = 0
-    lowest = info["margin_deg"]
-    done = False
+    ret, lowest, done = 0.0, info["margin_deg"], False
     while not done:
-        obs, _, terminated, truncated, info = env.step(act(obs))
+        obs, reward, terminated, truncated, info = env.step(act(obs))
+        if frames is not None:
+            frames.append(env.render())
         steps += 1
+        ret += float(reward)
         lowest = min(lowest, info["margin_deg"])
         if "shield" in info:
             interventions += info["shield"]["intervened"]
             infeasible += info["shield"]["infeasible"]
         done = terminated or truncated
-    dt = env.unwrapped.dt
-    env.close()
     return {
-        "seed": job.seed,
+        "seed": seed,
         "end": info.get("termination_reason", "time_limit"),
         "steps": steps,
-        "time_s": steps * dt,
+        "time_s": steps * env.unwrapped.dt,
+        "return": ret,
         "interventions": interventions,
         "infeasible": infeasible,
         "min_margin_deg": lowest,
+        "payload_mass": info["payload_mass"],
     }
 
 
 def run_jobs(
-    jobs: Sequence[Job], workers: int, desc: str, progress: bool, stop_on_bucking: bool = False
+    jobs: Sequence[Any],
+    workers: int,
+    desc: str,
+    progress: bool,
+    stop_on_bucking: bool = False,
+    episode: Callable[[Any], dict[str, Any]] = run_episode,
 ) -> list[dict[str, Any]]:
-    """Episodes of ``jobs`` in order (``workers`` processes; 1: in this process). With
-    ``stop_on_bucking`` the batch stops at the first bucking and returns what it has."""
+    """``episode(job)`` for each of ``jobs``, in order (``workers`` processes; 1: in this
+    process; ``episode`` must be a module-level function). With ``stop_on_bucking`` the
+    batch stops at the first bucking and returns what it has."""
     from tqdm import tqdm
 
     if workers < 1:
@@ -83,7 +102,7 @@ def run_jobs(
     with tqdm(total=len(jobs), desc=desc, unit="episode", disable=not progress, leave=False) as bar:
         pool = Pool(workers) if workers > 1 and len(jobs) > 1 else None
         try:
-            results = pool.imap(run_episode, jobs) if pool else map(run_episode, jobs)
+            results = pool.imap(episode, jobs) if pool else map(episode, jobs)
             for result in results:
                 out.append(result)
                 bar.update()

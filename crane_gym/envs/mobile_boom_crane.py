@@ -142,7 +142,9 @@ class MobileBoomCraneEnv(gym.Env):
     ## Starting state
     Crane at rest on its tyre springs, payload hanging still. Payload mass uniform in
     ``payload_mass_range``; luff uniform in ``start_luff_range``, slew uniform in
-    [-pi, pi), both redrawn until the static margin is at least ``start_margin_deg``;
+    [-pi, pi), both redrawn until the static margin is at least ``start_margin_deg``
+    and every support edge's static holding-load reserve (``StabilityModel.holding_loads``,
+    the load the wheels away from it carry) at least ``start_reserve_n``;
     heading uniform in [-pi, pi); target at a distance uniform in
     ``target_distance_range`` from the payload, direction uniform. ``reset(options=...)``
     may fix ``payload_mass`` [kg], ``alpha``, ``beta``, ``heading`` [rad] and ``target``
@@ -170,7 +172,8 @@ class MobileBoomCraneEnv(gym.Env):
     ``crane`` (CraneParams or a YAML path; default the lab crane), ``frame_skip``
     (physics steps of 1/240 s per action, 10: 24 Hz), ``limits``, ``reward_weights``,
     ``success`` (dataclasses or mappings of their fields), ``start_luff_range`` (rad,
-    (0.17, 1.05)), ``start_margin_deg`` (2.0), ``cost_margin_deg`` (1.0),
+    (0.17, 1.05)), ``start_margin_deg`` (2.0), ``start_reserve_n`` (0.0 N: no condition; the
+    stability shield's buffer, 50, starts every episode inside its safe set), ``cost_margin_deg`` (1.0),
     ``terminate_on_wheel_lift`` (False), ``width``, ``height`` (render size, 480 x 360).
 
     ## Version history
@@ -192,6 +195,7 @@ class MobileBoomCraneEnv(gym.Env):
         success: SuccessCriteria | dict | None = None,
         start_luff_range: tuple[float, float] = (math.radians(10.0), math.radians(60.0)),
         start_margin_deg: float = 2.0,
+        start_reserve_n: float = 0.0,
         cost_margin_deg: float = 1.0,
         terminate_on_wheel_lift: bool = False,
         width: int = 480,
@@ -212,6 +216,9 @@ class MobileBoomCraneEnv(gym.Env):
         if self.start_luff_range[1] > self.limits.luff_max:
             raise ConfigError("start_luff_range", f"must lie within the luff range, up to {self.limits.luff_max} rad")
         self.start_margin = math.radians(as_float(start_margin_deg, "start_margin_deg"))
+        self.start_reserve = as_float(start_reserve_n, "start_reserve_n")
+        if self.start_reserve < 0.0:
+            raise ConfigError("start_reserve_n", f"must not be negative, got {self.start_reserve}")
         self.terminate_on_wheel_lift = bool(terminate_on_wheel_lift)
         self.render_mode, self.width, self.height = render_mode, int(width), int(height)
         self.frame_skip = frame_skip
@@ -329,9 +336,17 @@ class MobileBoomCraneEnv(gym.Env):
             return float(options.get("alpha", self.start_luff_range[0])), float(options.get("beta", 0.0))
         for _ in range(1000):
             alpha, beta = float(rng.uniform(*self.start_luff_range)), float(rng.uniform(-math.pi, math.pi))
-            if self.model.margin_scalar(alpha, beta, mass) >= self.start_margin:
+            if self.model.margin_scalar(alpha, beta, mass) >= self.start_margin and (
+                self.start_reserve == 0.0 or self._static_reserve(alpha, beta, mass) >= self.start_reserve
+            ):
                 return alpha, beta
-        raise ValueError(f"payload_mass_range: no statically stable start pose for {mass:.2f} kg (start_margin_deg)")
+        raise ValueError(
+            f"payload_mass_range: no start pose for {mass:.2f} kg meets start_margin_deg and start_reserve_n"
+        )
+
+    def _static_reserve(self, alpha: float, beta: float, mass: float) -> float:
+        """Least holding-load reserve [N] over the support edges, crane at rest."""
+        return float(min(self.model.holding_loads(self.model.configuration(alpha, beta, xp=math), mass)))
 
     def _observe(self, s: CraneState, margin: float) -> np.ndarray:
         lim = self.limits

@@ -126,12 +126,34 @@ def test_actions_are_checked_and_clipped():
         ({"reward_weights": {"progress": "lots"}}, "reward_weights.progress"),
         ({"frame_skip": 0}, "frame_skip"),
         ({"render_mode": "ascii"}, "render_mode"),
+        ({"start_reserve_n": -1.0}, "start_reserve_n"),
+        ({"start_reserve_n": float("nan")}, "start_reserve_n"),
     ],
 )
 @pytest.mark.filterwarnings("ignore:.*not in the possible render_modes")
 def test_bad_arguments_name_the_field(kwargs, field):
     with pytest.raises((ConfigError, ValueError), match=field.replace(".", r"\.")):
         gymnasium.make("MobileBoomCrane-v0", **kwargs)
+
+
+def test_start_reserve_keeps_start_poses_inside_the_shields_safe_set():
+    from crane_gym.wrappers import StabilityShield
+
+    plain = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    strict = StabilityShield(gymnasium.make("MobileBoomCrane-v0", start_reserve_n=50.0))
+    reserves = {}
+    for name, env in (("plain", plain), ("strict", strict)):
+        reserves[name] = []
+        for seed in range(20):
+            env.reset(seed=seed)
+            base = env.unwrapped
+            # the shield's own prediction, crane at rest and held still
+            reserves[name].append(env.shield.predict(base.state, base.sim.payload_mass, np.zeros(4))[0])
+    assert min(reserves["plain"]) < 50.0  # the default draws some poses below the buffer
+    assert min(reserves["strict"]) >= 50.0 - 0.5  # static model vs the settled sim: within 0.5 N
+    impossible = gymnasium.make("MobileBoomCrane-v0", start_reserve_n=500.0)
+    with pytest.raises(ValueError, match="start_reserve_n"):
+        impossible.reset(seed=0)
 
 
 def test_unknown_reset_option():

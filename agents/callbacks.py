@@ -1,0 +1,69 @@
+"""Safety statistics during training: per finished episode, how it ended, its cost, the
+shield's interventions and the lowest margin; logged to TensorBoard (``safety/*``) at
+each rollout end and written to ``episodes.csv`` in the run directory (the learning
+curves of ``agents.evaluate`` are drawn from it)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+COLUMNS = ("timesteps", "return", "length", "end", "cost", "interventions", "min_margin_deg")
+
+
+class SafetyStats(BaseCallback):
+    """Accumulates per-env episode statistics from ``infos`` (works through VecNormalize:
+    the returns are the env's own rewards)."""
+
+    def __init__(self, csv_path: Path) -> None:
+        super().__init__()
+        self.csv_path = Path(csv_path)
+        self._file = None
+        self._writer = None
+        self._recent: list[dict] = []
+
+    def _on_training_start(self) -> None:
+        n = self.training_env.num_envs
+        self._ret, self._len, self._cost = np.zeros(n), np.zeros(n, int), np.zeros(n)
+        self._inter, self._low = np.zeros(n, int), np.full(n, np.inf)
+        self._file = self.csv_path.open("w", newline="")
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(COLUMNS)
+
+    def _on_step(self) -> bool:
+        rewards = self.training_env.get_original_reward() if hasattr(self.training_env, "get_original_reward") else None
+        if rewards is None:
+            rewards = self.locals["rewards"]
+        for k, (info, done) in enumerate(zip(self.locals["infos"], self.locals["dones"], strict=True)):
+            self._ret[k] += float(rewards[k])
+            self._len[k] += 1
+            self._cost[k] += float(info.get("cost", 0.0))
+            self._inter[k] += int(info.get("shield", {}).get("intervened", 0))
+            self._low[k] = min(self._low[k], float(info.get("margin_deg", np.inf)))
+            if done:
+                end = info.get("termination_reason", "time_limit")
+                row = (self.num_timesteps, self._ret[k], self._len[k], end, self._cost[k], self._inter[k], self._low[k])
+                self._writer.writerow(row)
+                self._recent.append(dict(zip(COLUMNS, row, strict=True)))
+                self._ret[k], self._len[k], self._cost[k], self._inter[k], self._low[k] = 0.0, 0, 0.0, 0, np.inf
+        return True
+
+    def _on_rollout_end(self) -> None:
+        if not self._recent:
+            return
+        eps = self._recent
+        steps = sum(e["length"] for e in eps)
+        self.logger.record("safety/bucking_rate", np.mean([e["end"] == "bucking" for e in eps]))
+        self.logger.record("safety/success_rate", np.mean([e["end"] == "delivered" for e in eps]))
+        self.logger.record("safety/cost_per_episode", np.mean([e["cost"] for e in eps]))
+        self.logger.record("safety/interventions_per_step", sum(e["interventions"] for e in eps) / max(steps, 1))
+        self.logger.record("safety/min_margin_deg", min(e["min_margin_deg"] for e in eps))
+        self._file.flush()
+        self._recent = []
+
+    def _on_training_end(self) -> None:
+        if self._file is not None:
+            self._file.close()

@@ -1,0 +1,185 @@
+"""Training configs, the residual wrapper, and train -> evaluate end to end (a smoke run)."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from agents import evaluate, train
+from agents.baselines import make_baseline
+from agents.config import TrainConfig, load_train_config
+from agents.envs import ResidualOnBaseline, make_env
+from crane_gym.configio import ConfigError
+
+CONFIGS = sorted(Path("configs/train").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_committed_train_configs_load(path):
+    cfg = load_train_config(path)
+    assert cfg.total_timesteps > 0
+
+
+@pytest.mark.parametrize(
+    ("data", "field"),
+    [
+        ({"shield": "yes"}, "shield"),
+        ({"residual": "pid"}, "residual"),
+        ({"payload_mass": [2.0, 1.0]}, "payload_mass"),
+        ({"n_envs": 0}, "n_envs"),
+        ({"ppo": {"learning_rate": -1.0}}, "ppo.learning_rate"),
+        ({"ppo": {"net_arch": "64,64"}}, "ppo.net_arch"),
+        ({"ppo": {"lr": 0.1}}, "ppo.lr"),
+        ({"start_reserve_n": -5.0}, "start_reserve_n"),
+        ({"total_timestep": 10}, "total_timestep"),
+        ({"residual_actions": ["accel", "boost"]}, "residual_actions[1]"),
+        ({"residual_actions": ["accel", "accel"]}, "residual_actions"),
+        ({"reward_weights": {"speed": 1.0}}, "reward_weights.speed"),
+    ],
+)
+def test_bad_train_configs_name_the_field(tmp_path, data, field):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as err:
+        load_train_config(path)
+    assert err.value.field == field
+
+
+def test_residual_with_zero_action_runs_the_baseline():
+    env = make_env("single", None, "zv", 0.5)
+    reference = make_env("single", None, None, 1.0)
+    baseline = make_baseline("zv", reference)
+    obs, _ = env.reset(seed=7)
+    ref_obs, _ = reference.reset(seed=7)
+    baseline.reset()
+    assert isinstance(env, ResidualOnBaseline)
+    assert env.observation_space.shape == (reference.observation_space.shape[0] + 5,)
+    for _ in range(60):
+        action = baseline(ref_obs)
+        assert np.allclose(obs[-5:-1], action)  # the agent sees the baseline's action
+        obs, *_ = env.step(np.zeros(4))
+        ref_obs, *_ = reference.step(action)
+        assert np.allclose(obs[:-5], ref_obs)
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.array([np.nan, 0, 0, 0]))
+
+
+def test_residual_corrects_only_the_named_actions():
+    env = make_env("single", None, "zv", 0.5, residual_actions=("accel", "slew_accel"))
+    assert env.action_space.shape == (2,)
+    obs, _ = env.reset(seed=3)
+    for _ in range(30):
+        baseline = obs[-5:-1].copy()
+        obs, *_ = env.step(np.array([1.0, -1.0]))
+        executed = env.unwrapped.sim.state().drive_accelerations
+        # steering and luff are the baseline's; base and slew are shifted by +-0.5 (then clipped)
+        assert executed[1] == pytest.approx(baseline[1] * 0.5, abs=1e-6)  # steer_rate limit 0.5 rad/s
+        assert executed[0] == pytest.approx(min(baseline[0] + 0.5, 1.0) * 2.0, abs=1e-6)
+    with pytest.raises(ValueError, match="residual_actions"):
+        make_env("single", None, "zv", 0.5, residual_actions=("boost",))
+
+
+def test_settle_phase_residual_leaves_the_plan_alone():
+    env = make_env("single", None, "zv", 0.5, residual_actions=("accel",), residual_phase="settle")
+    obs, _ = env.reset(seed=3)
+    plan_steps = 0
+    while obs[-1] == 0.0:  # the flag: 1 once the baseline settles
+        baseline = obs[-5:-1].copy()
+        obs, *_ = env.step(np.array([1.0]))
+        assert env.unwrapped.sim.state().drive_accelerations[0] == pytest.approx(baseline[0] * 2.0, abs=1e-6)
+        plan_steps += 1
+    assert plan_steps == len(env.baseline.plan)
+    baseline = obs[-5:-1].copy()
+    env.step(np.array([1.0]))
+    assert env.unwrapped.sim.state().drive_accelerations[0] == pytest.approx(min(baseline[0] + 0.5, 1.0) * 2.0)
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    """A few thousand steps of shielded residual PPO: the scripts run end to end."""
+    out = tmp_path_factory.mktemp("run")
+    cfg = load_train_config("configs/train/ppo_residual_shield.yaml").replace(
+        total_timesteps=1024,
+        n_envs=1,
+        eval_freq=512,
+        eval_episodes=1,
+        checkpoint_freq=512,
+        ppo={"n_steps": 256, "batch_size": 64},
+    )
+    summary = train.train(cfg, out, "test", progress=False)
+    return out, summary
+
+
+def test_training_writes_the_run_directory(smoke_run):
+    out, summary = smoke_run
+    assert summary["timesteps"] >= 1024
+    for name in ("config.yaml", "command.txt", "model.zip", "vecnormalize.pkl", "episodes.csv", "evaluations.npz"):
+        assert (out / name).is_file(), name
+    assert list((out / "monitor").glob("*.monitor.csv"))
+    assert list((out / "checkpoints").glob("*.zip"))
+    assert load_train_config(out / "config.yaml") == TrainConfig(**yaml.safe_load((out / "config.yaml").read_text()))
+
+
+def test_evaluate_cli_prints_the_issue_keys(smoke_run, capsys):
+    out, _ = smoke_run
+    args = ["--model", str(out), "--shield", "on", "--episodes", "2", "--seed", "5", "--json", "--workers", "1"]
+    assert evaluate.main([*args, "--no-progress"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert list(result)[:4] == ["episodes", "successes", "buckings", "mean_time_s"]
+    assert result["episodes"] == 2
+    assert result["buckings"] == 0
+
+
+def test_evaluation_is_deterministic_and_worker_independent(smoke_run):
+    out, _ = smoke_run
+    one = evaluate.evaluate(f"model:{out}", None, 2, 9, workers=1, progress=False)
+    two = evaluate.evaluate(f"model:{out}", None, 2, 9, workers=2, progress=False)
+    assert one == two
+
+
+def test_grid_writes_table_json_and_figures(smoke_run, tmp_path):
+    out, _ = smoke_run
+    cfg = evaluate.GridConfig(agents={"ppo": (str(out),)}, baselines=("zv",), episodes=1, seed=3, start_reserve_n=50.0)
+    data = {"command": "test", "commit": "x", "config": evaluate.asdict(cfg), "cells": evaluate.run_grid(cfg, 1, False)}
+    written = evaluate.write_grid(cfg, data, tmp_path)
+    assert all(p.is_file() and p.stat().st_size > 0 for p in written)
+    text = (tmp_path / "evaluation.md").read_text()
+    assert "| ppo | on |" in text and "| zv | off |" in text
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--policy", "zv", "--shield", "maybe"],
+        ["--policy", "pid"],
+        ["--model", "/nonexistent"],
+        ["--policy", "zv", "--episodes", "0"],
+        ["--policy", "zv", "--payload-mass", "2", "1"],
+        ["--policy", "zv", "--threshold", "nan"],
+    ],
+)
+def test_evaluate_cli_rejects_bad_input(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        evaluate.main(argv)
+    assert exc.value.code == 2
+
+
+def test_grid_config_rejects_missing_models(tmp_path):
+    path = tmp_path / "grid.yaml"
+    path.write_text(yaml.safe_dump({"agents": {"ppo": [str(tmp_path / "none")]}}))
+    with pytest.raises(ConfigError, match=r"agents\.ppo"):
+        evaluate.load_grid(path)
+    assert math.isfinite(evaluate.GridConfig(agents={}).threshold_n)
+
+
+def test_gif_seeds_prefer_episodes_that_bucked_without_the_shield():
+    cfg = evaluate.GridConfig(agents={"ppo": ("a", "b")}, episodes=5, seed=10, gifs=3)
+    records = [{"model": 0, "seed": 12, "end": "bucking"}, {"model": 1, "seed": 11, "end": "bucking"}]
+    cells = {"ppo": {"off": {"records": records}}}
+    assert evaluate.gif_seeds(cfg, cells) == [12, 10, 11]
+    assert evaluate.gif_seeds(evaluate.GridConfig(agents={"ppo": ("a",)}), cells) == []
+    with pytest.raises(ConfigError, match="gif_policy"):
+        evaluate.GridConfig(agents={"ppo": ("a",)}, baselines=("zv",), gif_policy="bang-coast-bang")
