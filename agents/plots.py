@@ -104,7 +104,7 @@ def learning_curves(runs: dict[str, list[Path]], path: Path, command: str, windo
                 ax.plot(t, _rolling(ep[key], w), color=colors[c % len(colors)], lw=1, label=label if k == 0 else None)
     for ax, title in zip(axes, ("success rate", "bucking rate", "return"), strict=True):
         ax.set_xlabel("training steps")
-        ax.set_title(f"{title} (rolling over {window} episodes)", fontsize=9)
+        ax.set_title(f"{title} (rolling mean, up to {window} episodes)", fontsize=9)
     axes[0].legend(fontsize=8)
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))

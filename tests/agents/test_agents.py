@@ -102,12 +102,12 @@ def smoke_run(tmp_path_factory):
     """A few thousand steps of shielded residual PPO: the scripts run end to end."""
     out = tmp_path_factory.mktemp("run")
     cfg = load_train_config("configs/train/ppo_residual_shield.yaml").replace(
-        total_timesteps=1024,
+        total_timesteps=2048,
         n_envs=1,
-        eval_freq=512,
+        eval_freq=1024,
         eval_episodes=1,
-        checkpoint_freq=512,
-        ppo={"n_steps": 256, "batch_size": 64},
+        checkpoint_freq=1024,
+        ppo={"n_steps": 512, "batch_size": 128},
     )
     summary = train.train(cfg, out, "test", progress=False)
     return out, summary
@@ -115,7 +115,7 @@ def smoke_run(tmp_path_factory):
 
 def test_training_writes_the_run_directory(smoke_run):
     out, summary = smoke_run
-    assert summary["timesteps"] >= 1024
+    assert summary["timesteps"] >= 2048
     for name in ("config.yaml", "command.txt", "model.zip", "vecnormalize.pkl", "episodes.csv", "evaluations.npz"):
         assert (out / name).is_file(), name
     assert list((out / "monitor").glob("*.monitor.csv"))
