@@ -1,5 +1,6 @@
 """Training configs, the residual wrapper, and train -> evaluate end to end (a smoke run)."""
 
+import csv
 import json
 import math
 from pathlib import Path
@@ -119,6 +120,10 @@ def test_training_writes_the_run_directory(smoke_run):
     for name in ("config.yaml", "command.txt", "model.zip", "vecnormalize.pkl", "episodes.csv", "evaluations.npz"):
         assert (out / name).is_file(), name
     assert list((out / "monitor").glob("*.monitor.csv"))
+    rows = list(csv.DictReader((out / "episodes.csv").open()))
+    assert rows  # 2048 steps hold at least two full episodes (720 steps at most each)
+    assert {r["end"] for r in rows} <= {"delivered", "time_limit", "bucking"}
+    assert all(int(r["interventions"]) <= int(r["length"]) for r in rows)
     assert list((out / "checkpoints").glob("*.zip"))
     assert load_train_config(out / "config.yaml") == TrainConfig(**yaml.safe_load((out / "config.yaml").read_text()))
 
