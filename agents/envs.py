@@ -9,10 +9,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-import crane_gym  # noqa: F401  (registers the env ids)
 from agents.baselines import BASELINES, PointAndDrive, make_baseline
+from crane_gym.shield_eval import ENV_IDS  # importing crane_gym registers the env ids
 
-ENV_IDS = {"single": "MobileBoomCrane-v0", "double": "MobileBoomCraneDoublePendulum-v0"}
 #: The env's action entries, in order (``MobileBoomCraneEnv``'s action table).
 ACTIONS = ("accel", "steer_rate", "slew_accel", "luff_accel")
 #: When the agent's correction applies: at every step, or only in the baseline's settle phase.
