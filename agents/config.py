@@ -9,16 +9,10 @@ from typing import Any
 
 from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
-from crane_gym.configio import ConfigError, as_choice, as_float, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
 from crane_gym.tasks import RewardWeights
 
 RESIDUALS = ("none", *BASELINES)
-
-
-def _int(value: Any, name: str, low: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise ConfigError(name, f"expected an integer >= {low}, got {value!r}")
-    return value
 
 
 def _positive(value: Any, name: str, high: float | None = None) -> float:
@@ -52,7 +46,7 @@ class PPOConfig:
         for name in ("gamma", "gae_lambda"):
             object.__setattr__(self, name, _positive(getattr(self, name), f"ppo.{name}", 1.0))
         for name in ("n_steps", "batch_size", "n_epochs"):
-            _int(getattr(self, name), f"ppo.{name}", 2 if name == "n_steps" else 1)
+            as_int(getattr(self, name), f"ppo.{name}", 2 if name == "n_steps" else 1)
         ent = as_float(self.ent_coef, "ppo.ent_coef")
         if ent < 0.0:
             raise ConfigError("ppo.ent_coef", f"must not be negative, got {ent}")
@@ -63,7 +57,7 @@ class PPOConfig:
         arch = self.net_arch
         if isinstance(arch, (str, bytes)) or not isinstance(arch, (list, tuple)) or not arch:
             raise ConfigError("ppo.net_arch", f"expected a list of layer widths, got {arch!r}")
-        object.__setattr__(self, "net_arch", tuple(_int(w, f"ppo.net_arch[{k}]") for k, w in enumerate(arch)))
+        object.__setattr__(self, "net_arch", tuple(as_int(w, f"ppo.net_arch[{k}]") for k, w in enumerate(arch)))
 
 
 @dataclass(frozen=True)
@@ -114,19 +108,13 @@ class TrainConfig:
             raise ConfigError("reward_weights", f"expected a mapping of term to weight, got {weights!r}")
         reject_unknown(weights, [f.name for f in fields(RewardWeights)], "reward_weights")
         RewardWeights(**weights)  # validates the values
-        mass = self.payload_mass
-        if isinstance(mass, (str, bytes)) or not isinstance(mass, (list, tuple)) or len(mass) != 2:
-            raise ConfigError("payload_mass", f"expected [low, high] in kg, got {mass!r}")
-        lo, hi = (as_float(m, "payload_mass") for m in mass)
-        if not 0.0 < lo <= hi:
-            raise ConfigError("payload_mass", f"need 0 < low <= high, got [{lo}, {hi}]")
-        object.__setattr__(self, "payload_mass", (lo, hi))
-        _int(self.total_timesteps, "total_timesteps")
-        _int(self.seed, "seed", 0)
-        _int(self.n_envs, "n_envs")
+        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
+        as_int(self.total_timesteps, "total_timesteps")
+        as_int(self.seed, "seed", 0)
+        as_int(self.n_envs, "n_envs")
         for name in ("eval_freq", "checkpoint_freq"):
-            _int(getattr(self, name), name, 0)
-        _int(self.eval_episodes, "eval_episodes")
+            as_int(getattr(self, name), name, 0)
+        as_int(self.eval_episodes, "eval_episodes")
         if isinstance(self.ppo, dict):
             reject_unknown(self.ppo, [f.name for f in fields(PPOConfig)], "ppo")
             object.__setattr__(self, "ppo", PPOConfig(**self.ppo))

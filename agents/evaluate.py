@@ -34,8 +34,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from agents.baselines import BASELINES
-from crane_gym.configio import ConfigError, as_choice, as_float, load_mapping, reject_unknown
-from crane_gym.shield_eval import play, run_jobs
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
+from crane_gym.shield_eval import delivered_pairs, play, run_jobs
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
 POLICIES = (*BASELINES, "random")
@@ -140,14 +140,15 @@ def summarize(episodes: list[dict[str, Any]]) -> dict[str, Any]:
     times = [e["time_s"] for e in episodes if e["end"] == "delivered"]
     steps = max(sum(e["steps"] for e in episodes), 1)
     margins = np.array([e["min_margin_deg"] for e in episodes])
+    buckings = sum(e["end"] == "bucking" for e in episodes)
     return {
         "episodes": n,
         "successes": len(times),
-        "buckings": sum(e["end"] == "bucking" for e in episodes),
+        "buckings": buckings,
         "mean_time_s": float(np.mean(times)) if times else None,
         "median_time_s": float(np.median(times)) if times else None,
         "success_rate": len(times) / n if n else None,
-        "bucking_rate": sum(e["end"] == "bucking" for e in episodes) / n if n else None,
+        "bucking_rate": buckings / n if n else None,
         "mean_return": float(np.mean([e["return"] for e in episodes])) if n else None,
         "min_margin_deg": {
             "min": float(margins.min()),
@@ -181,12 +182,6 @@ def evaluate(
 
 
 # ---------------------------------------------------------------------- the grid
-def _positive_int(value: Any, name: str, low: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise ConfigError(name, f"expected an integer >= {low}, got {value!r}")
-    return value
-
-
 @dataclass(frozen=True)
 class GridConfig:
     """``configs/eval/*.yaml``: every agent (one model per training seed) and baseline,
@@ -219,24 +214,18 @@ class GridConfig:
             as_choice(b, f"baselines[{k}]", POLICIES)
         object.__setattr__(self, "baselines", tuple(base))
         as_choice(self.pendulum, "pendulum", ("single", "double"))
-        mass = self.payload_mass
-        if isinstance(mass, str) or not isinstance(mass, (list, tuple)) or len(mass) != 2:
-            raise ConfigError("payload_mass", f"expected [low, high] in kg, got {mass!r}")
-        lo, hi = (as_float(m, "payload_mass") for m in mass)
-        if not 0.0 < lo <= hi:
-            raise ConfigError("payload_mass", f"need 0 < low <= high, got [{lo}, {hi}]")
-        object.__setattr__(self, "payload_mass", (lo, hi))
+        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
         reserve = as_float(self.start_reserve_n, "start_reserve_n")
         if reserve < 0.0:
             raise ConfigError("start_reserve_n", f"must not be negative, got {reserve}")
         object.__setattr__(self, "start_reserve_n", reserve)
-        _positive_int(self.episodes, "episodes")
-        _positive_int(self.seed, "seed", 0)
+        as_int(self.episodes, "episodes")
+        as_int(self.seed, "seed", 0)
         threshold = as_float(self.threshold_n, "threshold_n")
         if threshold <= 0.0:
             raise ConfigError("threshold_n", f"must be positive, got {threshold}")
         object.__setattr__(self, "threshold_n", threshold)
-        _positive_int(self.gifs, "gifs", 0)
+        as_int(self.gifs, "gifs", 0)
         if self.gif_policy and self.gif_policy not in (*agents, *self.baselines):
             raise ConfigError("gif_policy", f"expected a label of agents or baselines, got {self.gif_policy!r}")
 
@@ -275,15 +264,10 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
 def paired_times(first: list[dict], second: list[dict], same_model: bool = True) -> dict[str, Any]:
     """Mean delivery times over the episodes delivered in both lists of records, paired by
     seed (and model, with ``same_model``; else each of ``second`` meets ``first``'s seed)."""
-
-    def key(e: dict) -> tuple[int, int] | int:
-        return (e["model"], e["seed"]) if same_model else e["seed"]
-
-    done = {key(e): e["time_s"] for e in first if e["end"] == "delivered"}
-    pairs = [(done[key(e)], e["time_s"]) for e in second if e["end"] == "delivered" and key(e) in done]
-    if not pairs:
+    pairs = delivered_pairs(first, second, (lambda e: (e["model"], e["seed"])) if same_model else (lambda e: e["seed"]))
+    if not len(pairs):
         return {"episodes": 0, "first_mean_time_s": None, "second_mean_time_s": None}
-    a, b = np.array(pairs).T
+    a, b = pairs.T
     return {"episodes": len(pairs), "first_mean_time_s": float(a.mean()), "second_mean_time_s": float(b.mean())}
 
 

@@ -7,24 +7,17 @@ import csv
 from pathlib import Path
 from typing import Any
 
+import matplotlib as mpl
 import numpy as np
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from matplotlib.figure import Figure
 
 
 def outcome_bars(data: dict[str, Any], path: Path) -> Path:
     """Success and bucking rate per policy, shield off and on (whiskers: min-max over training seeds)."""
-    plt = _pyplot()
     labels = list(data["cells"])
     x = np.arange(len(labels))
-    fig, axes = plt.subplots(1, 2, figsize=(2.0 * len(labels) + 3, 4.0), sharey=True)
+    fig = Figure(figsize=(2.0 * len(labels) + 3, 4.0))
+    axes = fig.subplots(1, 2, sharey=True)
     for ax, key, title in zip(axes, ("success_rate", "bucking_rate"), ("delivered", "bucked"), strict=True):
         for k, (arm, color) in enumerate((("off", "tab:red"), ("on", "tab:green"))):
             cells = [data["cells"][n][arm] for n in labels]
@@ -45,15 +38,14 @@ def outcome_bars(data: dict[str, Any], path: Path) -> Path:
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path
 
 
 def margin_histograms(data: dict[str, Any], path: Path) -> Path:
     """Per-episode minimum force-angle margin, shield off against on, one panel per policy."""
-    plt = _pyplot()
     labels = list(data["cells"])
-    fig, axes = plt.subplots(1, len(labels), figsize=(2.6 * len(labels) + 1, 3.2), sharey=True, squeeze=False)
+    fig = Figure(figsize=(2.6 * len(labels) + 1, 3.2))
+    axes = fig.subplots(1, len(labels), sharey=True, squeeze=False)
     bins = np.linspace(-10.0, 40.0, 51)
     for ax, label in zip(axes[0], labels, strict=True):
         for arm, color in (("off", "tab:red"), ("on", "tab:green")):
@@ -68,7 +60,6 @@ def margin_histograms(data: dict[str, Any], path: Path) -> Path:
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path
 
 
@@ -92,9 +83,9 @@ def _rolling(values: np.ndarray, window: int) -> np.ndarray:
 def learning_curves(runs: dict[str, list[Path]], path: Path, command: str, window: int = 50) -> Path:
     """Rolling (``window`` episodes) success and bucking rate against training steps;
     one thin line per training seed, one colour per training config."""
-    plt = _pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig = Figure(figsize=(13, 3.6))
+    axes = fig.subplots(1, 3)
+    colors = mpl.rcParams["axes.prop_cycle"].by_key()["color"]
     for c, (label, dirs) in enumerate(runs.items()):
         for k, d in enumerate(dirs):
             ep = read_episodes(d)
@@ -109,5 +100,4 @@ def learning_curves(runs: dict[str, list[Path]], path: Path, command: str, windo
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

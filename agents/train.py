@@ -61,10 +61,8 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True) 
     venv = make_vec_env(
         env_factory(cfg), cfg.n_envs, seed=cfg.seed, vec_env_cls=vec_cls, monitor_dir=str(run_dir / "monitor")
     )
-    eval_env = make_vec_env(env_factory(cfg), 1, seed=cfg.seed + 10_000)
     if cfg.normalize:
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=cfg.ppo.gamma)
-        eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
     ppo = cfg.ppo
     model = PPO(
         "MlpPolicy",
@@ -95,7 +93,11 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True) 
                 save_vecnormalize=cfg.normalize,
             )
         )
+    eval_env = None
     if cfg.eval_freq:
+        eval_env = make_vec_env(env_factory(cfg), 1, seed=cfg.seed + 10_000)
+        if cfg.normalize:  # EvalCallback copies the training statistics into it
+            eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
         callbacks.append(
             EvalCallback(
                 eval_env,
@@ -114,7 +116,8 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True) 
     if cfg.normalize:
         venv.save(str(run_dir / "vecnormalize.pkl"))
     venv.close()
-    eval_env.close()
+    if eval_env is not None:
+        eval_env.close()
     summary = {
         "timesteps": int(model.num_timesteps),
         "seconds": round(seconds, 1),

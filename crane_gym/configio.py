@@ -59,6 +59,23 @@ def as_float(value: Any, field: str) -> float:
     return value
 
 
+def as_int(value: Any, field: str, low: int = 1) -> int:
+    """An integer of at least ``low`` (bools and floats are rejected, not coerced)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise ConfigError(field, f"expected an integer >= {low}, got {value!r}")
+    return value
+
+
+def as_mass_range(value: Any, field: str) -> tuple[float, float]:
+    """A payload mass range [low, high] in kg with 0 < low <= high."""
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise ConfigError(field, f"expected [low, high] in kg, got {value!r}")
+    lo, hi = (as_float(v, field) for v in value)
+    if not 0.0 < lo <= hi:
+        raise ConfigError(field, f"need 0 < low <= high, got [{lo}, {hi}]")
+    return lo, hi
+
+
 def as_choice(value: Any, field: str, choices: Iterable[str]) -> str:
     """One of a fixed set of strings."""
     choices = tuple(choices)

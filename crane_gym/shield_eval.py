@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from crane_gym.configio import ConfigError, as_choice, as_float, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
 ENV_IDS = {"single": "MobileBoomCrane-v0", "double": "MobileBoomCraneDoublePendulum-v0"}
@@ -132,13 +132,22 @@ def summarize(episodes: Sequence[dict[str, Any]], shielded: bool) -> dict[str, A
     return out
 
 
+def delivered_pairs(
+    first: Sequence[dict], second: Sequence[dict], key: Callable[[dict], Any] = lambda e: e["seed"]
+) -> np.ndarray:
+    """(n, 2) delivery times [s] of the episodes delivered in both lists, matched by ``key``
+    (default: the seed; each of ``second`` meets the ``first`` episode with its key)."""
+    done = {key(e): e["time_s"] for e in first if e["end"] == "delivered"}
+    pairs = [(done[key(e)], e["time_s"]) for e in second if e["end"] == "delivered" and key(e) in done]
+    return np.array(pairs, dtype=float).reshape(-1, 2)
+
+
 def paired_times(unshielded: Sequence[dict], shielded: Sequence[dict]) -> dict[str, Any]:
     """Mean delivery time over the seeds delivered both with and without the shield."""
-    done = {e["seed"]: e["time_s"] for e in unshielded if e["end"] == "delivered"}
-    pairs = [(done[e["seed"]], e["time_s"]) for e in shielded if e["end"] == "delivered" and e["seed"] in done]
-    if not pairs:
+    pairs = delivered_pairs(unshielded, shielded)
+    if not len(pairs):
         return {"episodes": 0, "unshielded_mean_time_s": None, "shielded_mean_time_s": None}
-    a, b = np.array(pairs).T
+    a, b = pairs.T
     return {"episodes": len(pairs), "unshielded_mean_time_s": float(a.mean()), "shielded_mean_time_s": float(b.mean())}
 
 
@@ -177,21 +186,6 @@ def _names(value: Any, field: str, choices: Iterable[str] | None) -> tuple[str, 
     return tuple(value)
 
 
-def _count(value: Any, field: str, low: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise ConfigError(field, f"expected an integer >= {low}, got {value!r}")
-    return value
-
-
-def _mass(value: Any, field: str) -> tuple[float, float]:
-    if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise ConfigError(field, f"expected [low, high] in kg, got {value!r}")
-    lo, hi = (as_float(v, field) for v in value)
-    if not 0.0 < lo <= hi:
-        raise ConfigError(field, f"need 0 < low <= high, got [{lo}, {hi}]")
-    return lo, hi
-
-
 @dataclass(frozen=True)
 class EvalConfig:
     """``configs/shield/*.yaml`` for ``shield-eval-all``: every policy x pendulum cell."""
@@ -206,9 +200,9 @@ class EvalConfig:
     def __post_init__(self) -> None:
         object.__setattr__(self, "policies", _names(self.policies, "policies", None))
         object.__setattr__(self, "pendulums", _names(self.pendulums, "pendulums", ENV_IDS))
-        _count(self.episodes, "episodes")
-        object.__setattr__(self, "payload_mass", _mass(self.payload_mass, "payload_mass"))
-        _count(self.seed, "seed", 0)
+        as_int(self.episodes, "episodes")
+        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
+        as_int(self.seed, "seed", 0)
         object.__setattr__(self, "threshold_n", as_float(self.threshold_n, "threshold_n"))
 
 
@@ -235,11 +229,11 @@ class CalibrationConfig:
         object.__setattr__(self, "thresholds_n", values)
         object.__setattr__(self, "policies", _names(self.policies, "policies", None))
         object.__setattr__(self, "pendulums", _names(self.pendulums, "pendulums", ENV_IDS))
-        _count(self.episodes, "episodes")
-        _count(self.held_out_episodes, "held_out_episodes")
-        object.__setattr__(self, "payload_mass", _mass(self.payload_mass, "payload_mass"))
-        _count(self.seed, "seed", 0)
-        _count(self.held_out_seed, "held_out_seed", 0)
+        as_int(self.episodes, "episodes")
+        as_int(self.held_out_episodes, "held_out_episodes")
+        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
+        as_int(self.seed, "seed", 0)
+        as_int(self.held_out_seed, "held_out_seed", 0)
         if self.held_out_seed < self.seed + self.episodes:
             raise ConfigError("held_out_seed", "held-out seeds must come after the calibration seeds")
 

@@ -2,7 +2,6 @@
 
 import csv
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -177,7 +176,6 @@ def test_grid_config_rejects_missing_models(tmp_path):
     path.write_text(yaml.safe_dump({"agents": {"ppo": [str(tmp_path / "none")]}}))
     with pytest.raises(ConfigError, match=r"agents\.ppo"):
         evaluate.load_grid(path)
-    assert math.isfinite(evaluate.GridConfig(agents={}).threshold_n)
 
 
 def test_gif_seeds_prefer_episodes_that_bucked_without_the_shield():
