@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -11,77 +10,20 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from crane_gym.configio import ConfigError, as_float, reject_unknown
+from crane_gym.envs.common import (
+    OBS_BOUND,
+    PHYSICS_DT,
+    ActionLimits,
+    EnvArgs,
+    encode_observation,
+    observation_names,
+)
 from crane_gym.params import CraneParams
-from crane_gym.sim import Command, CraneSim, CraneState, SimConfig
+from crane_gym.sim import Command, CraneSim, CraneState
 from crane_gym.stability import StabilityModel
-from crane_gym.stability.swing import cable_deflection
-from crane_gym.tasks import DeliveryTask, RewardWeights, Step, SuccessCriteria
+from crane_gym.tasks import DeliveryTask, RewardWeights, Step, SuccessCriteria, check_options, swing_measures
 
-#: Bound of every (scaled) observation entry; values beyond are clipped.
-OBS_BOUND = 10.0
-#: Reset options a caller may set (the rest is drawn from ``np_random``).
-RESET_OPTIONS = ("payload_mass", "alpha", "beta", "heading", "target")
-
-
-@dataclass(frozen=True)
-class ActionLimits:
-    """What an action of +-1 means, and the limits of the driven motion (SI, rad)."""
-
-    accel: float = 2.0  #: base (front-axle) acceleration [m/s^2]
-    steer_rate: float = 0.5  #: steering rate [rad/s]
-    slew_accel: float = 1.0  #: [rad/s^2]
-    luff_accel: float = 0.5  #: [rad/s^2]
-    speed_max: float = 3.0  #: |v| [m/s]
-    steer_max: float = 0.35  #: |gamma| [rad]
-    slew_rate_max: float = 1.2  #: [rad/s]
-    luff_min: float = 0.0  #: [rad]
-    luff_max: float = math.radians(80.0)  #: [rad]
-    luff_rate_max: float = 0.6  #: [rad/s]
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = as_float(getattr(self, f.name), f"limits.{f.name}")
-            if value <= 0.0 and f.name != "luff_min":
-                raise ConfigError(f"limits.{f.name}", f"must be positive, got {value}")
-            object.__setattr__(self, f.name, value)
-
-    def sim_config(self, dt: float) -> SimConfig:
-        return SimConfig(
-            dt=dt,
-            speed_max=self.speed_max,
-            steer_max=self.steer_max,
-            slew_rate_max=self.slew_rate_max,
-            luff_min=self.luff_min,
-            luff_max=self.luff_max,
-            luff_rate_max=self.luff_rate_max,
-            accel_max=self.accel,
-            steer_rate_max=self.steer_rate,
-            slew_accel_max=self.slew_accel,
-            luff_accel_max=self.luff_accel,
-        )
-
-
-def _typed(cls: type, value: Any, name: str) -> Any:
-    """An instance of ``cls`` from itself, a mapping of its fields, or None (defaults)."""
-    if value is None:
-        return cls()
-    if isinstance(value, cls):
-        return value
-    if isinstance(value, dict):
-        reject_unknown(value, [f.name for f in fields(cls)], name)
-        return cls(**value)
-    raise ConfigError(name, f"expected a {cls.__name__} or a mapping, got {type(value).__name__}")
-
-
-def _range(value: Any, name: str, low: float) -> tuple[float, float]:
-    try:
-        lo, hi = (as_float(v, name) for v in value)
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(name, f"expected (low, high), got {value!r}") from exc
-    if not low <= lo <= hi:
-        raise ConfigError(name, f"need {low} <= low <= high, got ({lo}, {hi})")
-    return lo, hi
+__all__ = ["ActionLimits", "MobileBoomCraneEnv"]
 
 
 class MobileBoomCraneEnv(gym.Env):
@@ -205,48 +147,40 @@ class MobileBoomCraneEnv(gym.Env):
             raise ValueError(
                 f"render_mode: expected one of {self.metadata['render_modes']} or None, got {render_mode!r}"
             )
-        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
-            raise ValueError(f"frame_skip: expected a positive integer, got {frame_skip!r}")
-        params = crane if isinstance(crane, CraneParams) else CraneParams.from_yaml(crane) if crane else CraneParams()
-        self.params = params.replace(pendulum=pendulum)
-        self.payload_mass_range = _range(payload_mass_range, "payload_mass_range", 1e-3)
-        self.target_distance_range = _range(target_distance_range, "target_distance_range", 0.0)
-        self.limits: ActionLimits = _typed(ActionLimits, limits, "limits")
-        self.start_luff_range = _range(start_luff_range, "start_luff_range", self.limits.luff_min)
-        if self.start_luff_range[1] > self.limits.luff_max:
-            raise ConfigError("start_luff_range", f"must lie within the luff range, up to {self.limits.luff_max} rad")
-        self.start_margin = math.radians(as_float(start_margin_deg, "start_margin_deg"))
-        self.start_reserve = as_float(start_reserve_n, "start_reserve_n")
-        if self.start_reserve < 0.0:
-            raise ConfigError("start_reserve_n", f"must not be negative, got {self.start_reserve}")
-        self.terminate_on_wheel_lift = bool(terminate_on_wheel_lift)
-        self.render_mode, self.width, self.height = render_mode, int(width), int(height)
-        self.frame_skip = frame_skip
-        self.sim = CraneSim(
-            self.params, self.limits.sim_config(1.0 / 240.0), self.payload_mass_range[1], visual=render_mode is not None
+        args = EnvArgs.parse(
+            pendulum,
+            payload_mass_range,
+            target_distance_range,
+            crane,
+            frame_skip,
+            limits,
+            reward_weights,
+            success,
+            start_luff_range,
+            start_margin_deg,
+            start_reserve_n,
+            cost_margin_deg,
+            terminate_on_wheel_lift,
         )
-        self.dt = frame_skip * self.sim.config.dt
+        self.params, self.limits, self.frame_skip = args.params, args.limits, args.frame_skip
+        self.payload_mass_range, self.target_distance_range = args.payload_mass_range, args.target_distance_range
+        self.start = args.start
+        self.terminate_on_wheel_lift = args.terminate_on_wheel_lift
+        self.render_mode, self.width, self.height = render_mode, int(width), int(height)
+        self.sim = CraneSim(
+            self.params, self.limits.sim_config(PHYSICS_DT), self.payload_mass_range[1], visual=render_mode is not None
+        )
+        self.dt = args.dt
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}  # an instance copy, not the class's
         self.task = DeliveryTask(
-            self.target_distance_range,
-            _typed(RewardWeights, reward_weights, "reward_weights"),
-            _typed(SuccessCriteria, success, "success"),
-            math.radians(as_float(cost_margin_deg, "cost_margin_deg")),
-            self.dt,
+            args.target_distance_range, args.reward_weights, args.success, args.cost_margin, self.dt
         )
         self.model = StabilityModel(self.params)
-        segment2 = ["phi2", "theta2", "phi2_rate", "theta2_rate"] if self.params.is_double else []
-        self.observation_names: tuple[str, ...] = (
-            *("speed", "steering", "yaw_rate", "sin_slew", "cos_slew", "slew_rate", "luff", "luff_rate"),
-            *("phi", "theta", "phi_rate", "theta_rate", *segment2),
-            *("target_x", "target_y", "payload_vx", "payload_vy", "payload_mass", "margin"),
-        )
+        self.observation_names: tuple[str, ...] = observation_names(self.params.is_double)
         n = len(self.observation_names)
         self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (n,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self._scale = np.array(
-            [self.limits.accel, self.limits.steer_rate, self.limits.slew_accel, self.limits.luff_accel]
-        )
+        self._scale = self.limits.scale
         self._figure = None
         self.state: CraneState | None = None  #: the last state read (a shield filters from it)
 
@@ -255,18 +189,9 @@ class MobileBoomCraneEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = set(options) - set(RESET_OPTIONS)
-        if unknown:
-            raise ValueError(f"options: unknown key {sorted(unknown)[0]!r} (allowed: {', '.join(RESET_OPTIONS)})")
+        options = check_options(options)
         rng = self.np_random
-        mass = (
-            float(options["payload_mass"])
-            if "payload_mass" in options
-            else float(rng.uniform(*self.payload_mass_range))
-        )
-        alpha, beta = self._start_pose(rng, mass, options)
-        heading = float(options["heading"]) if "heading" in options else float(rng.uniform(-math.pi, math.pi))
+        mass, alpha, beta, heading = self.start.sample(rng, self.model, options)
         state = self.state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)
         self.task.reset(rng, state.payload_position[:2], options.get("target"))
         if self.render_mode is not None:
@@ -288,9 +213,9 @@ class MobileBoomCraneEnv(gym.Env):
         report = self.sim.step(command, self.frame_skip)
         state = self.state = self.sim.state()
         margin = self.sim.margin(state).margin
-        swing, swing_sq = _swing(state, self.params.is_double)
+        swing, swing_sq = swing_measures(_swing_angles(state, self.params.is_double))
         step = Step(
-            payload_xy=state.payload_position[:2],
+            payload_xy=np.array(state.payload_position[:2]),
             payload_speed=math.hypot(*state.payload_velocity),
             swing=swing,
             swing_sq=swing_sq,
@@ -299,10 +224,13 @@ class MobileBoomCraneEnv(gym.Env):
             wheel_lift=report.wheel_lifted,
         )
         terms, delivered = self.task.evaluate(step, clipped)
-        reward = float(sum(terms.values()))
+        terms, delivered = {k: float(v) for k, v in terms.items()}, bool(delivered)
+        reward = sum(terms.values())
         terminated = report.bucked or delivered or (self.terminate_on_wheel_lift and report.wheel_lifted)
         info = self._info(state, margin, wheel_lift=report.wheel_lifted)
-        info.update({f"reward_{k}": v for k, v in terms.items()}, **self.task.cost(step))
+        info.update(
+            {f"reward_{k}": v for k, v in terms.items()}, **{k: float(v) for k, v in self.task.cost(step).items()}
+        )
         info.update(action_clipped=int(np.count_nonzero(clipped != a)), is_success=delivered)
         if terminated:
             info["termination_reason"] = "bucking" if report.bucked else "delivered" if delivered else "wheel_lift"
@@ -330,52 +258,17 @@ class MobileBoomCraneEnv(gym.Env):
             self._figure = None
 
     # ------------------------------------------------------------------ helpers
-    def _start_pose(self, rng: np.random.Generator, mass: float, options: dict[str, Any]) -> tuple[float, float]:
-        """Luff and slew from the options, else drawn until statically stable enough."""
-        if "alpha" in options or "beta" in options:
-            return float(options.get("alpha", self.start_luff_range[0])), float(options.get("beta", 0.0))
-        for _ in range(1000):
-            alpha, beta = float(rng.uniform(*self.start_luff_range)), float(rng.uniform(-math.pi, math.pi))
-            if self.model.margin_scalar(alpha, beta, mass) >= self.start_margin and (
-                self.start_reserve == 0.0 or self._static_reserve(alpha, beta, mass) >= self.start_reserve
-            ):
-                return alpha, beta
-        raise ValueError(
-            f"payload_mass_range: no start pose for {mass:.2f} kg meets start_margin_deg and start_reserve_n"
-        )
-
-    def _static_reserve(self, alpha: float, beta: float, mass: float) -> float:
-        """Least holding-load reserve [N] over the support edges, crane at rest."""
-        return float(min(self.model.holding_loads(self.model.configuration(alpha, beta, xp=math), mass)))
-
     def _observe(self, s: CraneState, margin: float) -> np.ndarray:
-        lim = self.limits
-        c, sn = math.cos(s.psi), math.sin(s.psi)
-        dx, dy = self.task.target[0] - s.payload_position[0], self.task.target[1] - s.payload_position[1]
-        vx, vy = s.payload_velocity[0], s.payload_velocity[1]
-        segment2 = (s.phi2, s.theta2, s.phi2_dot, s.theta2_dot) if self.params.is_double else ()
-        values = (
-            s.v / lim.speed_max,
-            s.gamma / lim.steer_max,
-            s.psi_dot,
-            math.sin(s.beta),
-            math.cos(s.beta),
-            s.beta_dot / lim.slew_rate_max,
-            s.alpha,
-            s.alpha_dot / lim.luff_rate_max,
-            s.phi,
-            s.theta,
-            s.phi_dot,
-            s.theta_dot,
-            *segment2,
-            (c * dx + sn * dy) / 10.0,
-            (-sn * dx + c * dy) / 10.0,
-            (c * vx + sn * vy) / 3.0,
-            (-sn * vx + c * vy) / 3.0,
+        target = self.task.target
+        return encode_observation(
+            self.limits,
+            (s.v, s.gamma, s.psi, s.psi_dot, s.beta, s.beta_dot, s.alpha, s.alpha_dot),
+            _swing_angles(s, self.params.is_double, rates=True),
+            (target[0] - s.payload_position[0], target[1] - s.payload_position[1]),
+            s.payload_velocity[:2],
             self.sim.payload_mass / self.payload_mass_range[1],
             margin,
         )
-        return np.clip(np.array(values, dtype=np.float32), -OBS_BOUND, OBS_BOUND)
 
     def _info(self, s: CraneState, margin: float, wheel_lift: bool) -> dict[str, Any]:
         return {
@@ -383,7 +276,7 @@ class MobileBoomCraneEnv(gym.Env):
             "wheel_forces": np.array(s.wheel_forces),
             "wheel_lift": bool(wheel_lift),
             "is_success": False,
-            "distance": self.task.distance(s.payload_position[:2]),
+            "distance": float(self.task.distance(s.payload_position[:2])),
             "payload_mass": self.sim.payload_mass,
             "target": self.task.target.copy(),
         }
@@ -402,10 +295,10 @@ class MobileBoomCraneEnv(gym.Env):
         plt.pause(1.0 / self.metadata["render_fps"])
 
 
-def _swing(s: CraneState, double: bool) -> tuple[float, float]:
-    """Largest segment deflection from the vertical and the sum of squared swing angles."""
-    first = cable_deflection(s.phi, s.theta)
-    if not double:
-        return first, s.phi**2 + s.theta**2
-    second = cable_deflection(s.phi2, s.theta2)
-    return max(first, second), s.phi**2 + s.theta**2 + s.phi2**2 + s.theta2**2
+def _swing_angles(s: CraneState, double: bool, rates: bool = False) -> tuple[float, ...]:
+    """The swing angles (phi, theta[, phi2, theta2]) or, with ``rates``, the observation's
+    (phi, theta, phi', theta'[, phi2, theta2, phi2', theta2'])."""
+    if rates:
+        first = (s.phi, s.theta, s.phi_dot, s.theta_dot)
+        return (*first, s.phi2, s.theta2, s.phi2_dot, s.theta2_dot) if double else first
+    return (s.phi, s.theta, s.phi2, s.theta2) if double else (s.phi, s.theta)

@@ -21,13 +21,21 @@ import numpy as np
 import pybullet as pb
 from pybullet_utils.bullet_client import BulletClient
 
+from crane_gym.dynamics.drive import ZERO_COMMAND, Command, Drive, boom_point_motion, point_acceleration
 from crane_gym.params import CraneParams
 from crane_gym.sim import rotations as rot
 from crane_gym.sim.builder import CraneBody, build_crane, point_inertia
 from crane_gym.sim.config import SimConfig
-from crane_gym.sim.drive import ZERO_COMMAND, Command, Drive, boom_point_motion, check_command, point_acceleration
 from crane_gym.stability.cable import double_pendulum_accelerations, payload_acceleration
-from crane_gym.stability.geometry import DOUBLE_BODIES, SINGLE_BODIES, Configuration, Vec3, body_masses, configuration
+from crane_gym.stability.geometry import (
+    DOUBLE_BODIES,
+    SINGLE_BODIES,
+    Configuration,
+    Vec3,
+    body_masses,
+    configuration,
+    swing_angles,
+)
 from crane_gym.stability.margin import MarginResult
 from crane_gym.stability.model import StabilityModel
 
@@ -42,6 +50,16 @@ DRIVE_FORCE = 1e5
 WARMUP_STEPS = 5
 #: |heave| [m] beyond which the simulation has blown up (a crane that tips over stays within it).
 BLOW_UP_HEAVE = 10.0
+
+
+def check_command(cmd: Command, cfg: SimConfig) -> None:
+    """ValueError naming the first non-finite or out-of-range command."""
+    limits = (cfg.accel_max, cfg.steer_rate_max, cfg.slew_accel_max, cfg.luff_accel_max)
+    for name, value, limit in zip(Command._fields, cmd, limits, strict=True):
+        if not math.isfinite(value):
+            raise ValueError(f"command {name}: must be finite, got {value}")
+        if abs(value) > limit:
+            raise ValueError(f"command {name}: |{value}| exceeds the limit {limit}")
 
 
 class SimulationError(RuntimeError):
@@ -135,18 +153,6 @@ def _silenced_c_stdout() -> Iterator[None]:
         os.dup2(saved, 1)
         os.close(saved)
         os.close(null)
-
-
-def _to_cart_swing(d: Vec3, d_dot: Vec3) -> tuple[float, float, float, float]:
-    """(phi, theta, phi', theta') of a unit cable direction d = (sin phi cos theta,
-    sin theta, -cos phi cos theta) and its derivative, both in the same frame."""
-    dx, dy, dz = d
-    theta = math.asin(max(-1.0, min(1.0, dy)))
-    phi = math.atan2(dx, -dz)
-    h2 = dx * dx + dz * dz
-    phi_dot = (-dz * d_dot[0] + dx * d_dot[2]) / h2
-    theta_dot = d_dot[1] / math.sqrt(h2)
-    return phi, theta, phi_dot, theta_dot
 
 
 def _cross(a: Vec3, b: Vec3) -> Vec3:
@@ -436,7 +442,7 @@ class CraneSim:
 
         # swing angles and rates relative to the cart frame (the base frame tilted by pitch, roll)
         tilt = _Tilt(pitch, roll, pitch_dot, roll_dot, psi_dot)
-        phi, theta, phi_dot, theta_dot = _to_cart_swing(*tilt.segment(tip, positions[2], v_tip, velocities[2]))
+        phi, theta, phi_dot, theta_dot = swing_angles(*tilt.segment(tip, positions[2], v_tip, velocities[2]))
         phi2 = theta2 = phi2_dot = theta2_dot = 0.0
         if p.is_double:
             d2, d2_dot = tilt.segment(positions[2], positions[3], velocities[2], velocities[3])
@@ -445,7 +451,7 @@ class CraneSim:
             r1_inv = rot.conjugate(rot.cable_orientation(phi, theta))
             e = rot.rotate(r1_inv, d2)
             e_dot = rot.rotate(r1_inv, (d2_dot[0] - turn[0], d2_dot[1] - turn[1], d2_dot[2] - turn[2]))
-            phi2, theta2, phi2_dot, theta2_dot = _to_cart_swing(e, e_dot)
+            phi2, theta2, phi2_dot, theta2_dot = swing_angles(e, e_dot)
 
         forces = self._wheel_forces()
         return CraneState(

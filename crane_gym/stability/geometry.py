@@ -48,6 +48,26 @@ def cable_direction(phi: Any, theta: Any, xp: ModuleType) -> Vec3:
     return (xp.sin(phi) * ct, xp.sin(theta), -xp.cos(phi) * ct)
 
 
+def swing_angles(d: Vec3, d_dot: Vec3, xp: ModuleType = math) -> tuple[Any, Any, Any, Any]:
+    """(phi, theta, phi', theta') of a unit cable direction d = (sin phi cos theta,
+    sin theta, -cos phi cos theta) and its rate d', both in the same frame (the inverse
+    of :func:`cable_direction`)."""
+    dx, dy, dz = d
+    theta = xp.asin(min(1.0, max(-1.0, dy))) if xp is math else xp.arcsin(xp.clip(dy, -1.0, 1.0))
+    phi = xp.atan2(dx, -dz) if xp is math else xp.arctan2(dx, -dz)
+    h2 = dx * dx + dz * dz
+    return phi, theta, (-dz * d_dot[0] + dx * d_dot[2]) / h2, d_dot[1] / xp.sqrt(h2)
+
+
+def unrotate_like_cable(v: Vec3, phi: Any, theta: Any, xp: ModuleType) -> Vec3:
+    """Apply (Ry(-phi) Rx(theta))^T = Rx(-theta) Ry(phi) to ``v``: a vector in the frame
+    of segment 1 (the inverse of ``_rotate_like_cable``)."""
+    cp, sp, ct, st = xp.cos(phi), xp.sin(phi), xp.cos(theta), xp.sin(theta)
+    x, y, z = v
+    x, z = cp * x + sp * z, -sp * x + cp * z
+    return (x, ct * y + st * z, -st * y + ct * z)
+
+
 def _rotate_like_cable(v: Vec3, phi: Any, theta: Any, xp: ModuleType) -> Vec3:
     """Apply Ry(-phi) Rx(theta) to ``v`` (segment-2 angles are relative to segment 1)."""
     cp, sp, ct, st = xp.cos(phi), xp.sin(phi), xp.cos(theta), xp.sin(theta)

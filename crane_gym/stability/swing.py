@@ -48,10 +48,12 @@ def luff_swing(rate: Any, l_b: float, l: float, g: float) -> Any:
     return l_b * w2 / (g - l * w2) * (rate / np.sqrt(g / l) + 1.0)
 
 
-def cable_deflection(phi: float, theta: float) -> float:
+def cable_deflection(phi: Any, theta: Any, xp: Any = math) -> Any:
     """Angle [rad] between a cable at swing (phi, theta) (section 2) and the frame's vertical:
-    acos(cos phi cos theta)."""
-    return math.acos(max(-1.0, min(1.0, math.cos(phi) * math.cos(theta))))
+    acos(cos phi cos theta) (floats with ``xp=math``, arrays with ``xp=numpy``)."""
+    if xp is math:
+        return math.acos(max(-1.0, min(1.0, math.cos(phi) * math.cos(theta))))
+    return np.arccos(np.clip(np.cos(phi) * np.cos(theta), -1.0, 1.0))
 
 
 def swing_components(angle: Any, ex: Any, ey: Any) -> tuple[Any, Any]:

@@ -1,17 +1,20 @@
 """The delivery task: a target in the ground plane, reward terms, success and safety cost.
 
 Kept free of the simulator: it sees the payload's position and velocity and the
-crane's swing, margin and contacts through plain numbers.
+crane's swing, margin and contacts through plain numbers, or numpy arrays of a batch
+of episodes (the fast vector env): one logic for both, ``batch_shape`` () or (N,).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
 from crane_gym.configio import as_float
+from crane_gym.stability.swing import cable_deflection
 
 
 @dataclass(frozen=True)
@@ -53,19 +56,29 @@ class SuccessCriteria:
 
 @dataclass(frozen=True)
 class Step:
-    """What the task needs to know about the crane after a control step."""
+    """What the task needs to know about the crane after a control step (floats, or
+    arrays of the task's ``batch_shape``; ``payload_xy`` has a last axis of 2)."""
 
-    payload_xy: tuple[float, float]
-    payload_speed: float
-    swing: float  #: largest segment deflection from the vertical [rad]
-    swing_sq: float  #: sum of the squared swing angles [rad^2]
-    margin: float  #: analytic force-angle margin [rad]
-    bucked: bool
-    wheel_lift: bool
+    payload_xy: Any
+    payload_speed: Any
+    swing: Any  #: largest segment deflection from the vertical [rad]
+    swing_sq: Any  #: sum of the squared swing angles [rad^2]
+    margin: Any  #: analytic force-angle margin [rad]
+    bucked: Any
+    wheel_lift: Any
+
+
+def swing_measures(angles: tuple[Any, ...], xp: Any = math) -> tuple[Any, Any]:
+    """Largest segment deflection from the vertical and the sum of squared swing angles,
+    from (phi, theta[, phi2, theta2]) (each segment's deflection: ``cable_deflection``)."""
+    deflections = [cable_deflection(angles[k], angles[k + 1], xp) for k in range(0, len(angles), 2)]
+    swing = deflections[0] if len(deflections) == 1 else (max if xp is math else np.maximum)(*deflections)
+    return swing, sum(a * a for a in angles)
 
 
 class DeliveryTask:
-    """Target sampling, reward, success and cost for one episode at a time."""
+    """Target sampling, reward, success and cost, for one episode (``batch_shape=()``)
+    or a batch of N (``(N,)``: each entry is its own episode)."""
 
     def __init__(
         self,
@@ -74,58 +87,66 @@ class DeliveryTask:
         success: SuccessCriteria,
         cost_margin: float,
         dt: float,
+        batch_shape: tuple[int, ...] = (),
     ) -> None:
         self.distance_range = distance_range
         self.weights = weights
         self.success = success
         self.cost_margin = cost_margin
         self.dt = dt
-        self.target = np.zeros(2)
-        self._distance = 0.0
-        self._held = 0.0
+        self.target = np.zeros((*batch_shape, 2))
+        self._distance = np.zeros(batch_shape)
+        self._held = np.zeros(batch_shape)
 
     def reset(
-        self, rng: np.random.Generator, payload_xy: tuple[float, float], target: tuple[float, float] | None = None
+        self,
+        rng: np.random.Generator,
+        payload_xy: Any,
+        target: tuple[float, float] | None = None,
+        index: int | tuple[()] = (),
     ) -> None:
         """Draw a target at a distance in ``distance_range`` and a uniform direction
-        from the payload (or take ``target``, world x, y in m)."""
+        from the payload (or take ``target``, world x, y in m), for episode ``index``
+        of the batch (``()``: the only one)."""
         if target is None:
             distance = rng.uniform(*self.distance_range)
             direction = rng.uniform(-math.pi, math.pi)
             target = (payload_xy[0] + distance * math.cos(direction), payload_xy[1] + distance * math.sin(direction))
-        self.target = np.array(target, dtype=float)
-        self._distance = self.distance(payload_xy)
-        self._held = 0.0
+        self.target[index] = np.asarray(target, dtype=float)
+        self._distance[index] = self.distance(payload_xy, index)
+        self._held[index] = 0.0
 
-    def distance(self, payload_xy: tuple[float, float]) -> float:
-        return math.hypot(self.target[0] - payload_xy[0], self.target[1] - payload_xy[1])
+    def distance(self, payload_xy: Any, index: Any = ...) -> Any:
+        """Horizontal payload-to-target distance [m] (of the episodes ``index``)."""
+        target, xy = self.target[index], np.asarray(payload_xy)
+        return np.hypot(target[..., 0] - xy[..., 0], target[..., 1] - xy[..., 1])
 
-    def evaluate(self, step: Step, action: np.ndarray) -> tuple[dict[str, float], bool]:
+    def evaluate(self, step: Step, action: np.ndarray) -> tuple[dict[str, Any], Any]:
         """Reward terms (already weighted, summing to the reward) and whether delivered."""
         w, s = self.weights, self.success
         distance = self.distance(step.payload_xy)
-        close = distance < s.tolerance and step.payload_speed < s.max_speed and step.swing < s.max_swing
-        self._held = self._held + self.dt if close else 0.0
-        delivered = close and self._held >= s.hold_time - 1e-9
+        close = (distance < s.tolerance) & (step.payload_speed < s.max_speed) & (step.swing < s.max_swing)
+        self._held = np.where(close, self._held + self.dt, 0.0)
+        delivered = close & (self._held >= s.hold_time - 1e-9)
         terms = {
             "progress": w.progress * (self._distance - distance),  # Phi = -distance, gamma = 1
-            "success": w.success if delivered else 0.0,
-            "time": -w.time,
+            "success": np.where(delivered, w.success, 0.0),
+            "time": np.full(distance.shape, -w.time),
             "swing": -w.swing * step.swing_sq,
-            "effort": -w.effort * float(np.dot(action, action)),
-            "bucking": -w.bucking if step.bucked else 0.0,
+            "effort": -w.effort * np.sum(np.square(action), axis=-1),
+            "bucking": np.where(step.bucked, -w.bucking, 0.0),
         }
-        self._distance = distance
+        self._distance = np.asarray(distance, dtype=float)
         return terms, delivered
 
-    def cost(self, step: Step) -> dict[str, float]:
+    def cost(self, step: Step) -> dict[str, Any]:
         """Safety-Gymnasium style cost parts; ``cost`` = 1 on bucking or a margin below
         ``cost_margin`` (a single lifted wheel is reported as a part, not a cost)."""
-        bucking = 1.0 if step.bucked else 0.0
-        low_margin = 1.0 if step.margin < self.cost_margin else 0.0
+        bucking = np.where(step.bucked, 1.0, 0.0)
+        low_margin = np.where(step.margin < self.cost_margin, 1.0, 0.0)
         return {
-            "cost": max(bucking, low_margin),
+            "cost": np.maximum(bucking, low_margin),
             "cost_bucking": bucking,
             "cost_low_margin": low_margin,
-            "cost_wheel_lift": float(step.wheel_lift),
+            "cost_wheel_lift": np.where(step.wheel_lift, 1.0, 0.0),
         }

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from crane_gym.sim.drive import Command
+from crane_gym.dynamics.drive import Command
 
 Segment = tuple[int, Command]
 

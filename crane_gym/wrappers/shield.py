@@ -25,7 +25,7 @@ The prediction, from the current state, for every candidate action at once:
   slew and luff decelerating toward rest at ``BRAKING`` of their limits, steering held,
   sampled every ``STRIDE`` control steps until all are at rest and one slow swing period
   longer (the swing left rings on; undamped here). D'Alembert accelerations of cart, boom
-  and boom tip from the rigid-body kinematics of ``sim.drive``.
+  and boom tip from the rigid-body kinematics of ``dynamics.drive``.
 * **Kick**: the step's first instant, with the change of commanded acceleration from the
   last physics step amplified by the overshoot of the crane's heave mode on its tyre
   springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the four
@@ -74,10 +74,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from crane_gym.dynamics.drive import Drive, boom_point_motion, point_acceleration
 from crane_gym.envs.mobile_boom_crane import ActionLimits, MobileBoomCraneEnv
 from crane_gym.params import CraneParams
 from crane_gym.sim import CraneState
-from crane_gym.sim.drive import Drive, boom_point_motion, point_acceleration
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.cable import double_from_tension, single_from_tension
 from crane_gym.stability.geometry import Vec3, body_masses, configuration

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from crane_gym.configio import ConfigError
+from crane_gym.dynamics.drive import Drive, point_acceleration
 from crane_gym.sim import ZERO_COMMAND, Command, CraneSim, SimConfig
-from crane_gym.sim.drive import Drive, point_acceleration
 
 
 def test_swing_readout_matches_the_initial_swing(lab):

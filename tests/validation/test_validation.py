@@ -8,8 +8,8 @@ import pytest
 
 from crane_gym.cli import main
 from crane_gym.configio import ConfigError
+from crane_gym.dynamics.drive import Drive
 from crane_gym.sim import CraneSim
-from crane_gym.sim.drive import Drive
 from crane_gym.stability.swing import bang_coast_bang_timed_swing
 from crane_gym.validation import manoeuvres as mv
 from crane_gym.validation.cases import VALIDATION_SIM, Case
