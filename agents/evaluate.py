@@ -25,7 +25,6 @@ import json
 import math
 import pickle
 import shlex
-import subprocess
 import sys
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -35,6 +34,7 @@ import numpy as np
 
 from agents.baselines import BASELINES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
+from crane_gym.experiments import git_commit as commit
 from crane_gym.shield_eval import delivered_pairs, play, run_jobs
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
@@ -315,16 +315,6 @@ def run_grid(cfg: GridConfig, workers: int = 2, progress: bool = True) -> dict[s
 
 def _round(value: Any) -> Any:
     return round(value, 4) if isinstance(value, float) else value
-
-
-def commit() -> str:
-    """The git commit of the working tree (with ``+dirty`` when it has changes), or unknown."""
-    try:
-        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True)
-        return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def _pct(x: float | None) -> str:

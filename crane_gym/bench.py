@@ -168,15 +168,93 @@ def bench_env(steps: int, repeat: int, shield: bool = False) -> dict[str, Any]:
     return {env_id: _bench_one_env(env_id, steps, repeat, shield) for env_id in crane_gym.ENV_IDS}
 
 
-def run(target: str, states: int, repeat: int, shield: bool = False) -> dict[str, Any]:
+def _fast_rate(env_id: str, num_envs: int, steps: int, repeat: int) -> float:
+    """Env steps/s of the fast vector env under random actions (autoresets included)."""
+    import gymnasium
+
+    envs = gymnasium.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point")
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, num_envs, 4)).astype(np.float32)
+    envs.reset(seed=0)
+
+    def run_steps() -> None:
+        for a in actions:
+            envs.step(a)
+
+    rate = num_envs * steps / _best(run_steps, 1, repeat)
+    envs.close()
+    return rate
+
+
+def _pybullet_rate(env_id: str, steps: int, repeat: int) -> float:
+    import gymnasium
+
+    env = gymnasium.make(env_id)
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, 4)).astype(np.float32)
+    rate, _ = _env_rate(env, actions, repeat)
+    env.close()
+    return rate
+
+
+def _ppo_fps(env_id: str, num_envs: int, steps: int) -> dict[str, Any]:
+    """SB3 PPO training samples/s on the fast env through the adapter, 2 torch threads,
+    with few epochs and large batches (the learner's update is the ceiling otherwise)."""
+    import gymnasium
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from crane_gym.wrappers.sb3_vec_env import SB3VecEnvAdapter
+
+    torch.set_num_threads(2)
+    settings = {"n_steps": 64, "batch_size": 8192, "n_epochs": 2}
+    envs = gymnasium.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", autoreset=False)
+    venv = VecNormalize(VecMonitor(SB3VecEnvAdapter(envs)))
+    model = PPO("MlpPolicy", venv, device="cpu", seed=0, verbose=0, **settings)
+    model.learn(settings["n_steps"] * num_envs)  # warm-up: first rollout and update
+    t0 = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    fps = steps / (time.perf_counter() - t0)
+    venv.close()
+    return {"ppo_train_fps": fps, "ppo_torch_threads": 2, **{f"ppo_{k}": v for k, v in settings.items()}}
+
+
+def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0) -> dict[str, Any]:
+    """The fast vector env's steps/s at ``num_envs`` envs beside the PyBullet env's,
+    same run, random actions; the ratio; per pendulum (the top-level keys: single).
+    Both run in this one process, on one core (the fast env's hot path is elementwise
+    numpy, no threads). With ``ppo_steps``, PPO's training fps on the fast env."""
+    import crane_gym
+
+    out: dict[str, Any] = {"num_envs": num_envs}
+    for (fast_id, kwargs), pybullet_id in zip(crane_gym.FAST_ENV_IDS.items(), crane_gym.ENV_IDS, strict=True):
+        fast = _fast_rate(fast_id, num_envs, steps, repeat)
+        slow = _pybullet_rate(pybullet_id, 480, repeat)
+        out[kwargs.get("pendulum", "single")] = {
+            "fast_env_steps_per_s": fast,
+            "pybullet_env_steps_per_s": slow,
+            "ratio": fast / slow,
+        }
+    out.update(out["single"])
+    if ppo_steps:
+        out.update(_ppo_fps(next(iter(crane_gym.FAST_ENV_IDS)), num_envs, ppo_steps))
+    return out
+
+
+def run(
+    target: str, states: int, repeat: int, shield: bool = False, num_envs: int = 1024, ppo_steps: int = 0
+) -> dict[str, Any]:
     if states < 1 or repeat < 1:
         raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
+    if num_envs < 1 or ppo_steps < 0:
+        raise ValueError(f"--num-envs must be at least 1 and --ppo-steps not negative, got {num_envs}, {ppo_steps}")
     if target == "stability":
         return bench_stability(states, repeat)
     if target == "sim":
         return bench_sim(states, repeat)
     if target == "env":
         return bench_env(states, repeat, shield)
+    if target == "fast":
+        return bench_fast(states, repeat, num_envs, ppo_steps)
     raise ValueError(f"unknown bench target {target!r}")
 
 

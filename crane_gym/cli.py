@@ -291,11 +291,51 @@ def cmd_record(args: argparse.Namespace) -> None:
 def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym import bench
 
-    states = args.states or {"stability": 10_000, "sim": 2_400, "env": 2_400}[args.target]
+    states = args.states or {"stability": 10_000, "sim": 2_400, "env": 2_400, "fast": 48}[args.target]
     if args.shield and args.target != "env":
         raise CliError("--shield: only with 'bench env'")
-    results = bench.run(args.target, states=states, repeat=args.repeat, shield=args.shield)
+    if args.target != "fast" and (args.num_envs is not None or args.ppo_steps):
+        raise CliError("--num-envs, --ppo-steps: only with 'bench fast'")
+    results = bench.run(
+        args.target,
+        states=states,
+        repeat=args.repeat,
+        shield=args.shield,
+        num_envs=args.num_envs or 1024,
+        ppo_steps=args.ppo_steps,
+    )
     print(json.dumps(results) if args.json else bench.format_results(results))
+
+
+def cmd_agree(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.agree import agree
+
+    mass = tuple(args.payload_mass) if args.payload_mass else None
+    result = agree(
+        args.policy,
+        args.episodes,
+        args.seed,
+        args.pendulum,
+        mass,
+        args.workers,
+        tyre_springs=not args.quasi_static,
+        progress=not args.json,
+    )
+    if not args.records:
+        result.pop("records")
+    keys = ("payload_position_rmse_m", "swing_rmse_rad", "reserve_rmse_n", "bucking_agreement")
+    text = f"{result['episodes']} episodes: " + ", ".join(f"{k} {result[k]:.4g}" for k in keys)
+    text += f", bucked PyBullet {result['bucked_pybullet']}, fast {result['bucked_fast']}"
+    _print(args, result, text)
+
+
+def cmd_agree_all(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.agree import AgreeConfig, agree_all
+
+    cfg = AgreeConfig.load(args.config)
+    command = f"crane-gym agree-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
+    for path in agree_all(cfg, Path(args.out_dir), command, args.workers):
+        print(f"wrote {path}")
 
 
 def _add_crane_args(p: argparse.ArgumentParser) -> None:
@@ -413,11 +453,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_record)
 
+    p = sub.add_parser("agree", help="the fast env against PyBullet on the same actions")
+    p.add_argument("--policy", default="random", help="random, aggressive, bang-coast-bang, zv or zv-half")
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--pendulum", choices=PENDULUMS, default="single")
+    p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
+    p.add_argument("--workers", type=int, default=1, help="processes for the PyBullet episodes")
+    p.add_argument("--quasi-static", action="store_true", help="fast model without the tyre springs' dynamics")
+    p.add_argument("--records", action="store_true", help="include the per-episode records")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_agree)
+
+    p = sub.add_parser("agree-all", help="every cell of a config (regenerates results/fast)")
+    p.add_argument("--config", default="configs/fast/agree.yaml")
+    p.add_argument("--out-dir", default="results/fast")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.set_defaults(func=cmd_agree_all)
+
     p = sub.add_parser("bench", help="speed figures")
-    p.add_argument("target", choices=("stability", "sim", "env"))
+    p.add_argument("target", choices=("stability", "sim", "env", "fast"))
     p.add_argument(
-        "--states", type=int, default=None, help="stability: batch size (10000); sim, env: steps per timing (2400)"
+        "--states",
+        type=int,
+        default=None,
+        help="stability: batch size (10000); sim, env: steps per timing (2400); fast: vector steps per timing (48)",
     )
+    p.add_argument("--num-envs", type=int, default=None, help="fast: envs in the vector env (1024)")
+    p.add_argument("--ppo-steps", type=int, default=0, help="fast: also time this many PPO training steps (2 threads)")
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
     p.add_argument("--shield", action="store_true", help="env: also time the env through the stability shield")
     p.add_argument("--json", action="store_true")

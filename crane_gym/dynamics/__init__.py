@@ -3,7 +3,14 @@ motion shared with the PyBullet sim, the nonlinear driven pendulum and the quasi
 wheel loads. The engine of the fast vector env."""
 
 from crane_gym.dynamics.drive import ZERO_COMMAND, Command, Drive, DriveLimits, MotionLimits
-from crane_gym.dynamics.model import Loads, Readout, ReducedCrane, StepOutcome, wheel_forces_push_only
+from crane_gym.dynamics.model import (
+    Loads,
+    Readout,
+    ReducedCrane,
+    StepOutcome,
+    far_wheel_reserves,
+    wheel_forces_push_only,
+)
 from crane_gym.dynamics.pendulum import Pendulum
 
 __all__ = [
@@ -17,5 +24,6 @@ __all__ = [
     "Readout",
     "ReducedCrane",
     "StepOutcome",
+    "far_wheel_reserves",
     "wheel_forces_push_only",
 ]

@@ -118,8 +118,10 @@ class Drive:
         self.v_dot, self.gamma_dot = (v - self.v) / dt, (gamma - self.gamma) / dt
         self.beta_ddot, self.alpha_ddot = (beta_dot - self.beta_dot) / dt, (alpha_dot - self.alpha_dot) / dt
         self.v, self.gamma, self.beta_dot, self.alpha_dot, self.alpha = v, gamma, beta_dot, alpha_dot, alpha
-        vx, vy = self.centre_velocity_world(xp)
-        psi_dot = self.yaw_rate(l_c, xp)
+        sg = xp.sin(gamma)
+        bx, by = v * xp.cos(gamma), 0.5 * v * sg  # centre_velocity_base, sharing sin(gamma)
+        c, s = xp.cos(self.psi), xp.sin(self.psi)
+        vx, vy, psi_dot = c * bx - s * by, s * bx + c * by, v * sg / l_c
         self.x += vx * dt
         self.y += vy * dt
         self.psi += psi_dot * dt

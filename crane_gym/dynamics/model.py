@@ -150,6 +150,7 @@ class ReducedCrane:
         self.q = np.zeros((3, n))  #: heave [m], pitch, roll [rad] of the cart on its springs
         self.q_dot = np.zeros((3, n))
         self.wheel_forces = np.zeros((4, n))  #: of the last substep (springs)
+        self._u = np.zeros((4, n))  # wheel lowering of the current tilt (negative: in contact)
         support = self.stability.support
         self._wx = np.array([w[0] for w in support])[:, None]
         self._wy = np.array([w[1] for w in support])[:, None]
@@ -184,6 +185,7 @@ class ReducedCrane:
             self.q[:, j] = np.linalg.lstsq(self._jacobian[on], -forces[on, col] / p.stiff, rcond=None)[0]
         self.q_dot[:, idx] = 0.0
         self.wheel_forces[:, idx] = forces
+        self._u = self._lowering(self.q)
 
     # ------------------------------------------------------------------ dynamics
     def _kinematics(self) -> tuple[Vec3, Vec3, Vec3, Vec3, Vec3, Vec3]:
@@ -241,6 +243,10 @@ class ReducedCrane:
         m[5] += p.m_c * p.b_c**2 / 12.0 + rod * (1.0 - ux * ux)
         return m
 
+    def _lowering(self, q: np.ndarray) -> np.ndarray:
+        """(4, N) u_i = z - x_i pitch + y_i roll of each wheel for q (or its rate for q')."""
+        return q[0] - self._wx * q[1] + self._wy * q[2]
+
     def _spring_substep(self, q_ext: np.ndarray, mass: np.ndarray, h: float) -> np.ndarray:
         """One implicit Euler step of the tilt on the springs of the wheels in contact
         (the spring-damper form Bullet's soft contact takes, ERP/CFM): with
@@ -249,8 +255,8 @@ class ReducedCrane:
         (3 x 3 symmetric, solved in closed form). Returns the wheel loads
         N_i = max(0, -k u_i - c u_i') of the new state."""
         p, q, v = self.params, self.q, self.q_dot
-        contact = (self._jacobian @ q < 0.0).astype(float)
-        s00, s01, s02, s11, s12, s22 = self._outer @ contact
+        contact = (self._u < 0.0).astype(float)  # the wheels down at the step's start
+        s00, s01, s02, s11, s12, s22 = np.einsum("ki,in->kn", self._outer, contact)
         m00, m01, m02, m11, m12, m22 = mass
         r0 = m00 * v[0] + m01 * v[1] + m02 * v[2]
         r1 = m01 * v[0] + m11 * v[1] + m12 * v[2]
@@ -276,8 +282,8 @@ class ReducedCrane:
             / det
         )
         self.q_dot, self.q = v, q + h * v
-        u, u_dot = self._jacobian @ self.q, self._jacobian @ v
-        return np.where(u < 0.0, np.maximum(-p.stiff * u - p.damp * u_dot, 0.0), 0.0)
+        u = self._u = self._lowering(self.q)
+        return np.where(u < 0.0, np.maximum(-p.stiff * u - p.damp * self._lowering(v), 0.0), 0.0)
 
     def step(self, accelerations: np.ndarray, substeps: int) -> StepOutcome:
         """Advance every crane ``substeps`` substeps under commanded accelerations
