@@ -219,3 +219,25 @@ def boom_point_motion(
         acc = (-inward * cb - tangential * sb, -inward * sb + tangential * cb, reach * (a2 * ca - a1 * a1 * sa))
         out.append((vel, acc))
     return out
+
+
+def boom_inertia_moment(drive: Drive, params: CraneParams, frame: FrameMotion, xp: ModuleType = math) -> Vec3:
+    """D'Alembert moment [N m] of the boom's rotational inertia, base components:
+    -(I w' + w x I w) for the boom as a thin rod, I = (m_b l_b^2 / 12) (1 - u u^T), with
+    angular velocity w = (psi' + beta') z + alpha' a about the luff axis
+    a = (sin beta, -cos beta, 0) and w' = (psi'' + beta'') z + alpha'' a + alpha' (psi' + beta') z x a."""
+    d = drive
+    ca, sa, cb, sb = xp.cos(d.alpha), xp.sin(d.alpha), xp.cos(d.beta), xp.sin(d.beta)
+    u = (ca * cb, ca * sb, sa)
+    rod = params.m_b * params.l_b**2 / 12.0
+    spin, spin_dot = frame.w + d.beta_dot, frame.w_dot + d.beta_ddot
+    w = (d.alpha_dot * sb, -d.alpha_dot * cb, spin)
+    w_dot = (d.alpha_ddot * sb + d.alpha_dot * spin * cb, -d.alpha_ddot * cb + d.alpha_dot * spin * sb, spin_dot)
+
+    def inertia(v: Vec3) -> Vec3:
+        along = u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+        return (rod * (v[0] - along * u[0]), rod * (v[1] - along * u[1]), rod * (v[2] - along * u[2]))
+
+    iw_dot, iw = inertia(w_dot), inertia(w)
+    gyro = (w[1] * iw[2] - w[2] * iw[1], w[2] * iw[0] - w[0] * iw[2], w[0] * iw[1] - w[1] * iw[0])
+    return (-(iw_dot[0] + gyro[0]), -(iw_dot[1] + gyro[1]), -(iw_dot[2] + gyro[2]))

@@ -49,6 +49,7 @@ import numpy as np
 from crane_gym.dynamics.drive import (
     Drive,
     DriveLimits,
+    boom_inertia_moment,
     boom_point_motion,
     frame_motion,
     point_acceleration,
@@ -188,16 +189,17 @@ class ReducedCrane:
         self._u = self._lowering(self.q)
 
     # ------------------------------------------------------------------ dynamics
-    def _kinematics(self) -> tuple[Vec3, Vec3, Vec3, Vec3, Vec3, Vec3]:
+    def _kinematics(self) -> tuple[Any, ...]:
         """Base frame: boom centre of mass and tip positions, the tip's velocity relative
-        to the base, the inertial accelerations of cart, boom centre of mass and tip."""
+        to the base, the inertial accelerations of cart, boom centre of mass and tip, and
+        the base frame's :class:`FrameMotion`."""
         p, d, l_c = self.params, self.drive, self.params.l_c
         boom, tip = boom_tip(p, d.alpha, d.beta, np)
         (v_com, a_com), (v_tip, a_tip) = boom_point_motion(d, p, (p.l_bcom, p.l_b), np)
         frame = frame_motion(d, l_c, np)
         a_cart = point_acceleration(d, l_c, (p.l_com, p.b_com, 2 * p.r), xp=np, frame=frame)
         a_boom = point_acceleration(d, l_c, boom, v_com, a_com, np, frame)
-        return boom, tip, v_tip, a_cart, a_boom, point_acceleration(d, l_c, tip, v_tip, a_tip, np, frame)
+        return boom, tip, v_tip, a_cart, a_boom, point_acceleration(d, l_c, tip, v_tip, a_tip, np, frame), frame
 
     def _base_segments(self, c: Any, s: Any) -> list[Segment]:
         return [(rotate_z(e, c, -s), rotate_z(e_dot, c, -s)) for e, e_dot in self.pendulum.segments(self.swing_state)]
@@ -208,7 +210,7 @@ class ReducedCrane:
         """Force-angle terms per edge (if ``terms``) and Q_ext = (f_z, M_y, M_x) (module
         docstring) of the D'Alembert wrench of every body, base frame."""
         p = self.params
-        boom, tip, _, a_cart, a_boom, a_tip = kin
+        boom, tip, _, a_cart, a_boom, a_tip, _ = kin
         segs = self._base_segments(c, s)
         positions, top = [], tip
         for (e, _), length in zip(segs, self.pendulum.lengths, strict=True):
@@ -219,6 +221,8 @@ class ReducedCrane:
         cart = (p.l_com, p.b_com, 2 * p.r)
         p_c, f_r, n_r = net_wrench(masses, (cart, boom, *positions), self.stability.gravity, (a_cart, a_boom, *cable))
         m_o = cross(p_c, f_r)
+        spin = boom_inertia_moment(self.drive, p, kin[6], np)  # not in the stability model's point masses
+        m_o = (m_o[0] + spin[0], m_o[1] + spin[1], m_o[2])
         q_ext = np.stack([f_r[2], n_r[1] + m_o[1], n_r[0] + m_o[0]])
         return (axis_terms(self.stability.axes, p_c, f_r, n_r) if terms else None), q_ext
 
@@ -241,6 +245,14 @@ class ReducedCrane:
         m[3] += p.m_c * p.l_c**2 / 12.0 + rod * (1.0 - uy * uy)
         m[4] += -rod * ux * uy
         m[5] += p.m_c * p.b_c**2 / 12.0 + rod * (1.0 - ux * ux)
+        # the cable masses move with the tip along the (rigid) cable: m_cable j j^T, j = J_tip^T e
+        _, (tx, ty, tz) = boom_tip(p, d.alpha, d.beta, np)
+        c, s = np.cos(d.psi), np.sin(d.psi)
+        ex, ey, ez = rotate_z(self.pendulum.segments(self.swing_state)[0][0], c, -s)
+        j = (ez, ex * tz - ez * tx, -ey * tz + ez * ty)
+        carried = self.payload_mass + (p.m1 if p.is_double else 0.0)
+        for k, (a, b) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))):
+            m[k] += carried * j[a] * j[b]
         return m
 
     def _lowering(self, q: np.ndarray) -> np.ndarray:
