@@ -301,7 +301,7 @@ def cmd_bench(args: argparse.Namespace) -> None:
         states=states,
         repeat=args.repeat,
         shield=args.shield,
-        num_envs=args.num_envs or 1024,
+        num_envs=1024 if args.num_envs is None else args.num_envs,
         ppo_steps=args.ppo_steps,
     )
     print(json.dumps(results) if args.json else bench.format_results(results))

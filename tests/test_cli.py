@@ -106,3 +106,49 @@ def test_bench_prints_figures(capsys):
     code, out, _ = run(capsys, "bench", "stability", "--states", "100", "--repeat", "1", "--json")
     data = json.loads(out)
     assert code == 0 and data["single"]["scalar_us"] > 0 and data["double"]["batched_us_per_state"] > 0
+
+
+def test_agree_prints_the_issues_keys(capsys):
+    code, out, _ = run(
+        capsys, "agree", "--policy", "random", "--episodes", "2", "--payload-mass", "1.5", "2.5", "--json"
+    )
+    data = json.loads(out)
+    keys = ("episodes", "payload_position_rmse_m", "swing_rmse_rad", "reserve_rmse_n", "bucking_agreement")
+    assert code == 0 and set(keys) | {"bucked_pybullet", "bucked_fast"} <= set(data) and data["episodes"] == 2
+    assert 0.0 <= data["bucking_agreement"] <= 1.0 and data["bucked_pybullet"] <= 2 and "records" not in data
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["agree", "--policy", "warp"], "--policy"),
+        (["agree", "--episodes", "0"], "--episodes"),
+        (["agree", "--payload-mass", "2", "1"], "--payload-mass"),
+        (["bench", "fast", "--num-envs", "0", "--states", "1"], "--num-envs"),
+        (["bench", "sim", "--num-envs", "8"], "--num-envs"),
+    ],
+)
+def test_bad_fast_env_arguments_exit_2(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1 and needle in err
+
+
+def test_agree_all_config_names_the_bad_field(tmp_path):
+    from crane_gym.configio import ConfigError
+    from crane_gym.experiments.agree import AgreeConfig
+
+    path = tmp_path / "agree.yaml"
+    path.write_text("cells:\n  - {policy: zv-half, pendulum: triple, episodes: 2}\n")
+    with pytest.raises(ConfigError, match=r"cells\[0\].pendulum"):
+        AgreeConfig.load(path)
+    path.write_text("cells: []\n")
+    with pytest.raises(ConfigError, match="cells"):
+        AgreeConfig.load(path)
+
+
+def test_bench_fast_prints_the_ratio(capsys):
+    code, out, _ = run(capsys, "bench", "fast", "--num-envs", "8", "--states", "2", "--repeat", "1", "--json")
+    data = json.loads(out)
+    assert code == 0 and {"fast_env_steps_per_s", "pybullet_env_steps_per_s", "ratio"} <= set(data)
+    assert data["ratio"] == pytest.approx(data["fast_env_steps_per_s"] / data["pybullet_env_steps_per_s"])
+    assert data["double"]["fast_env_steps_per_s"] > 0

@@ -2,7 +2,7 @@
 
 One implementation for the PyBullet sim (plain floats, one crane), the reduced-order
 model and the shield (numpy arrays, a batch): every function takes ``xp`` (``math`` or
-``numpy``) and uses only arithmetic, ``xp`` functions and :func:`clip`.
+``numpy``) and uses only arithmetic, ``xp`` functions and min/max (numpy's for arrays).
 
 The base frame is level, turned by the heading psi, with its origin on the ground under
 the cart centre; the reference speed v and steering angle gamma are those of the front
@@ -50,13 +50,6 @@ class DriveLimits:
     luff_accel_max: float
 
 
-def clip(x: Any, lo: Any, hi: Any, xp: ModuleType = math) -> Any:
-    """``min(max(x, lo), hi)`` for floats (``xp=math``) or arrays."""
-    if xp is math:
-        return min(max(x, lo), hi)
-    return np.minimum(np.maximum(x, lo), hi)
-
-
 class Command(NamedTuple):
     """Commanded accelerations, held over a control step."""
 
@@ -95,26 +88,21 @@ class Drive:
         With ``xp=numpy`` the fields and ``cmd`` may be arrays of one shape (a batch)."""
         dt = cfg.dt
         accel, steer_rate, slew_accel, luff_accel = cmd
-        v = clip(self.v + accel * dt, -cfg.speed_max, cfg.speed_max, xp)
-        gamma = clip(self.gamma + steer_rate * dt, -steer_max, steer_max, xp)
-        beta_dot = clip(self.beta_dot + slew_accel * dt, -cfg.slew_rate_max, cfg.slew_rate_max, xp)
-        zero = 0.0 * self.alpha
-        brake_up = xp.sqrt(2.0 * cfg.luff_accel_max * clip(cfg.luff_max - self.alpha, zero, math.inf, xp))
-        brake_down = xp.sqrt(2.0 * cfg.luff_accel_max * clip(self.alpha - cfg.luff_min, zero, math.inf, xp))
+        lo, hi = (max, min) if xp is math else (np.maximum, np.minimum)  # builtins on the sim's float path
+        v = hi(lo(self.v + accel * dt, -cfg.speed_max), cfg.speed_max)
+        gamma = hi(lo(self.gamma + steer_rate * dt, -steer_max), steer_max)
+        beta_dot = hi(lo(self.beta_dot + slew_accel * dt, -cfg.slew_rate_max), cfg.slew_rate_max)
+        brake_up = xp.sqrt(2.0 * cfg.luff_accel_max * lo(cfg.luff_max - self.alpha, 0.0))
+        brake_down = xp.sqrt(2.0 * cfg.luff_accel_max * lo(self.alpha - cfg.luff_min, 0.0))
         alpha_dot = self.alpha_dot + luff_accel * dt
-        alpha_dot = clip(
-            clip(alpha_dot, -cfg.luff_rate_max, math.inf, xp),
-            -brake_down,
-            clip(brake_up, -math.inf, cfg.luff_rate_max, xp),
-            xp,
-        )
+        alpha_dot = hi(hi(lo(lo(alpha_dot, -cfg.luff_rate_max), -brake_down), cfg.luff_rate_max), brake_up)
         alpha = self.alpha + alpha_dot * dt
         if xp is math:
             if not cfg.luff_min <= alpha <= cfg.luff_max:  # the last bit of braking: stop on the limit
                 alpha, alpha_dot = min(max(alpha, cfg.luff_min), cfg.luff_max), 0.0
         else:
             outside = (alpha < cfg.luff_min) | (alpha > cfg.luff_max)
-            alpha, alpha_dot = clip(alpha, cfg.luff_min, cfg.luff_max, xp), np.where(outside, 0.0, alpha_dot)
+            alpha, alpha_dot = hi(lo(alpha, cfg.luff_min), cfg.luff_max), np.where(outside, 0.0, alpha_dot)
         self.v_dot, self.gamma_dot = (v - self.v) / dt, (gamma - self.gamma) / dt
         self.beta_ddot, self.alpha_ddot = (beta_dot - self.beta_dot) / dt, (alpha_dot - self.alpha_dot) / dt
         self.v, self.gamma, self.beta_dot, self.alpha_dot, self.alpha = v, gamma, beta_dot, alpha_dot, alpha

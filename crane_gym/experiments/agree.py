@@ -221,13 +221,15 @@ def agree(
 ) -> dict[str, Any]:
     """``episodes`` seeds from ``seed`` in both models: :func:`summarize` of them, with
     the per-episode ``records`` and the series of the first ``keep_series`` episodes."""
-    from crane_gym.envs.common import PHYSICS_DT
+    from crane_gym.envs.common import PHYSICS_DT, value_range
     from crane_gym.shield_eval import run_jobs
 
     as_choice(policy, "--policy", POLICIES)
     as_choice(pendulum, "--pendulum", PENDULUMS)
     if episodes < 1 or workers < 1:
         raise ValueError(f"--episodes and --workers: must be at least 1, got {episodes}, {workers}")
+    if payload_mass is not None:
+        payload_mass = value_range(payload_mass, "--payload-mass", 1e-3)
     jobs = [AgreeJob(policy, pendulum, payload_mass, s) for s in range(seed, seed + episodes)]
     played = run_jobs(jobs, workers, f"agree {pendulum} {policy} (PyBullet)", progress, episode=play_pybullet)
     replayed = replay_fast(played, pendulum, tyre_springs)

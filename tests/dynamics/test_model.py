@@ -16,9 +16,7 @@ LIMITS = ActionLimits()
 
 
 def crane(n, pendulum="single", **kw):
-    return ReducedCrane(
-        CraneParams(pendulum=pendulum), LIMITS.drive_limits(PHYSICS_DT), LIMITS.steer_max, n, **kw
-    )
+    return ReducedCrane(CraneParams(pendulum=pendulum), LIMITS.drive_limits(PHYSICS_DT), LIMITS.steer_max, n, **kw)
 
 
 def test_drive_advance_batched_equals_the_sims_float_path():
@@ -42,7 +40,12 @@ def test_drive_advance_batched_equals_the_sims_float_path():
 def test_batch_equals_one_by_one(pendulum):
     rng = np.random.default_rng(1)
     n = 4
-    alpha, beta, psi, mass = rng.uniform(0.2, 1.0, n), rng.uniform(-3, 3, n), rng.uniform(-3, 3, n), rng.uniform(0.5, 2, n)
+    alpha, beta, psi, mass = (
+        rng.uniform(0.2, 1.0, n),
+        rng.uniform(-3, 3, n),
+        rng.uniform(-3, 3, n),
+        rng.uniform(0.5, 2, n),
+    )
     batch = crane(n, pendulum)
     batch.reset(np.arange(n), alpha, beta, psi, mass)
     ones = [crane(1, pendulum) for _ in range(n)]

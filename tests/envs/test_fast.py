@@ -104,7 +104,7 @@ def test_next_step_autoreset_after_bucking():
 def test_truncation_and_the_single_env_time_limit():
     envs = make_vec(n=2, max_episode_steps=5)
     envs.reset(seed=1)
-    for k in range(5):
+    for _ in range(5):
         _, _, terminated, truncated, _ = envs.step(np.zeros((2, 4), np.float32))
     assert truncated.all() and not terminated.any()
     env = gymnasium.make("MobileBoomCraneFast-v0")
@@ -113,7 +113,9 @@ def test_truncation_and_the_single_env_time_limit():
 
 def test_reward_terms_sum_to_the_reward_and_reset_options_apply():
     envs = make_vec("MobileBoomCraneFastDoublePendulum-v0", n=3)
-    _, info = envs.reset(seed=5, options={"payload_mass": [0.7, 1.1, 1.9], "target": [[5.0, 0.0], [0.0, 5.0], [3.0, 3.0]]})
+    _, info = envs.reset(
+        seed=5, options={"payload_mass": [0.7, 1.1, 1.9], "target": [[5.0, 0.0], [0.0, 5.0], [3.0, 3.0]]}
+    )
     assert info["payload_mass"].tolist() == [0.7, 1.1, 1.9] and info["target"][1].tolist() == [0.0, 5.0]
     rng = np.random.default_rng(5)
     for _ in range(30):
@@ -131,11 +133,13 @@ def test_a_delivery_ends_the_episode_delivered():
     envs = env.unwrapped.vector
     r = envs.crane.readout()
     env.reset(seed=0, options={**pose, "target": (r.payload_position[0][0], r.payload_position[1][0])})
-    for k in range(20):
+    steps = 0
+    for steps in range(1, 21):  # noqa: B007 (the count is checked after the loop)
         _, reward, terminated, _, info = env.step(np.zeros(4, np.float32))
         if terminated:
             break
-    assert info["termination_reason"] == "delivered" and info["is_success"] and k + 1 == math.ceil(0.5 / env.unwrapped.dt)
+    assert info["termination_reason"] == "delivered" and info["is_success"]
+    assert steps == math.ceil(0.5 / env.unwrapped.dt)
     assert reward > 9.0
 
 
@@ -158,7 +162,7 @@ def test_bad_input_gets_a_clear_error():
         envs.reset(options={"reset_mask": [True]})
     with pytest.raises(ConfigError, match="payload_mass_range"):
         make_vec(payload_mass_range=(2.0, 1.0))
-    with pytest.raises(ConfigError, match="limits.accel"):
+    with pytest.raises(ConfigError, match=r"limits\.accel"):
         make_vec(limits={"accel": -1.0})
     with pytest.raises(ValueError, match="num_envs"):
         MobileBoomCraneFastVecEnv(num_envs=0)

@@ -23,7 +23,15 @@ def test_batch_equals_one_by_one():
         frac = min(1.0, (k + 1) / 20)
         xy = start + frac * (batch.target - start)
         speed = np.where(frac < 1.0, 0.5, 0.0)
-        step = Step(xy, np.full(n, speed), np.full(n, 0.01), np.full(n, 1e-4), np.full(n, 0.1), np.zeros(n, bool), np.zeros(n, bool))
+        step = Step(
+            xy,
+            np.full(n, speed),
+            np.full(n, 0.01),
+            np.full(n, 1e-4),
+            np.full(n, 0.1),
+            np.zeros(n, bool),
+            np.zeros(n, bool),
+        )
         action = rng.uniform(-1, 1, (n, 4))
         terms, delivered = batch.evaluate(step, action)
         cost = batch.cost(step)

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 pytest.importorskip("stable_baselines3")
-from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.vec_env import VecMonitor, VecNormalize  # noqa: E402
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from crane_gym.wrappers.sb3_vec_env import SB3VecEnvAdapter  # noqa: E402
+from crane_gym.wrappers.sb3_vec_env import SB3VecEnvAdapter
 
 
 def adapter(n=4, **kw):
@@ -23,7 +23,7 @@ def test_vec_env_contract_with_same_step_resets():
     venv.seed(3)
     obs = venv.reset()
     assert obs.shape == (4, *venv.observation_space.shape) and venv.observation_space.contains(obs[0])
-    for k in range(6):
+    for _ in range(6):
         actions = np.stack([venv.action_space.sample() for _ in range(4)])
         obs, rewards, dones, infos = venv.step(actions)
         assert rewards.dtype == np.float32 and dones.dtype == bool and len(infos) == 4
