@@ -165,6 +165,16 @@ class EnvArgs:
         )
 
 
+def check_action(action: Any) -> np.ndarray:
+    """One env's action as float64 (4,); ValueError on a wrong shape or a non-finite value."""
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (4,):
+        raise ValueError(f"action: expected shape (4,), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"action: must be finite, got {a.tolist()}")
+    return a
+
+
 def observation_names(is_double: bool) -> tuple[str, ...]:
     """Names of the observation entries, in order (the envs' docstring table)."""
     segment2 = ("phi2", "theta2", "phi2_rate", "theta2_rate") if is_double else ()

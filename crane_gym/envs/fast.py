@@ -13,7 +13,14 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from crane_gym.dynamics import ReducedCrane
-from crane_gym.envs.common import OBS_BOUND, PHYSICS_DT, EnvArgs, encode_observation, observation_names
+from crane_gym.envs.common import (
+    OBS_BOUND,
+    PHYSICS_DT,
+    EnvArgs,
+    check_action,
+    encode_observation,
+    observation_names,
+)
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.geometry import boom_tip
 from crane_gym.tasks import RESET_OPTIONS, DeliveryTask, Step, check_options, swing_measures
@@ -301,11 +308,7 @@ class MobileBoomCraneFastEnv(gym.Env):
         return obs[0], _first(info)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (4,):
-            raise ValueError(f"action: expected shape (4,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action: must be finite, got {a.tolist()}")
+        a = check_action(action)
         obs, reward, terminated, truncated, info = self.vector.step(a[None])
         info = _first(info)
         if not terminated[0]:

@@ -15,6 +15,7 @@ from crane_gym.envs.common import (
     PHYSICS_DT,
     ActionLimits,
     EnvArgs,
+    check_action,
     encode_observation,
     observation_names,
 )
@@ -203,11 +204,7 @@ class MobileBoomCraneEnv(gym.Env):
         return self._observe(state, margin), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (4,):
-            raise ValueError(f"action: expected shape (4,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action: must be finite, got {a.tolist()}")
+        a = check_action(action)
         clipped = np.clip(a, -1.0, 1.0)
         command = Command(*(clipped * self._scale).tolist())
         report = self.sim.step(command, self.frame_skip)
