@@ -34,9 +34,12 @@ reserve below zero (quasi-static): the cart pivots about an edge, the event the
 PyBullet env calls bucking (doc s. 6). **Wheel lift**: exactly three loaded wheels
 (quasi-static: a negative four-spring load) without bucking.
 
-Left out (what PyBullet has): the cart's horizontal compliance and the tilt's effect on
-the swing angles and the geometry, the boom's rotational inertia in the slew and luff
-(its D'Alembert torque), Bullet's implicit contact and joint solver.
+Beyond the stability model's point masses, the wheel loads include the boom's rotational
+D'Alembert moment (:func:`boom_inertia_moment`, a thin rod) and, in the tilt's mass
+matrix, the cable masses carried along the rigid cable by the boom tip. Left out (what
+PyBullet has): the cart's tilt in the geometry (the boom tip, the swing angles and the
+centre of mass move with it by millimetres), the cart's and the hook's rotational
+inertia beyond that, Bullet's contact and joint solver.
 """
 
 from __future__ import annotations
@@ -179,7 +182,8 @@ class ReducedCrane:
         p, d = self.params, self.drive
         config = configuration(p, d.alpha[idx], d.beta[idx], xp=np)
         p_c, f_r, _ = net_wrench(body_masses(p, self.payload_mass[idx]), config.positions, self.stability.gravity)
-        q_ext = np.stack([f_r[2], p_c[2] * f_r[0] - p_c[0] * f_r[2], p_c[1] * f_r[2] - p_c[2] * f_r[1]])
+        m_o = cross(p_c, f_r)  # at rest n_r = 0
+        q_ext = np.stack([f_r[2], m_o[1], m_o[0]])
         forces = wheel_forces_push_only(self._split(q_ext), p)
         for col, j in enumerate(idx):
             on = forces[:, col] > 0.0
