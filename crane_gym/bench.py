@@ -226,10 +226,12 @@ def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0) -> di
     import crane_gym
 
     out: dict[str, Any] = {"num_envs": num_envs}
-    for (fast_id, kwargs), pybullet_id in zip(crane_gym.FAST_ENV_IDS.items(), crane_gym.ENV_IDS, strict=True):
+    pybullet_ids = {kwargs.get("pendulum", "single"): env_id for env_id, kwargs in crane_gym.ENV_IDS.items()}
+    for fast_id, kwargs in crane_gym.FAST_ENV_IDS.items():
+        pendulum = kwargs.get("pendulum", "single")
         fast = _fast_rate(fast_id, num_envs, steps, repeat)
-        slow = _pybullet_rate(pybullet_id, 480, repeat)
-        out[kwargs.get("pendulum", "single")] = {
+        slow = _pybullet_rate(pybullet_ids[pendulum], 480, repeat)
+        out[pendulum] = {
             "fast_env_steps_per_s": fast,
             "pybullet_env_steps_per_s": slow,
             "ratio": fast / slow,

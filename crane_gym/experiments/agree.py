@@ -35,8 +35,6 @@ from crane_gym.params import PENDULUMS
 POLICIES = ("random", "aggressive", "bang-coast-bang", "zv", "zv-half")
 #: Two buckings this close [s] agree; PyBullet runs on this long past its bucking.
 BUCKING_WINDOW_S = 0.5
-#: PyBullet ids per pendulum.
-PYBULLET_IDS = {"single": "MobileBoomCrane-v0", "double": "MobileBoomCraneDoublePendulum-v0"}
 
 
 class AgreeJob(NamedTuple):
@@ -66,9 +64,10 @@ def play_pybullet(job: AgreeJob) -> dict[str, Any]:
     import gymnasium
 
     import crane_gym  # noqa: F401  (registers the ids in a fresh worker)
+    from crane_gym.shield_eval import ENV_IDS
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
-    env = gymnasium.make(PYBULLET_IDS[job.pendulum], **kwargs)
+    env = gymnasium.make(ENV_IDS[job.pendulum], **kwargs)
     try:
         base = env.unwrapped
         double = base.params.is_double
@@ -103,6 +102,7 @@ def play_pybullet(job: AgreeJob) -> dict[str, Any]:
                 break
         return {
             "seed": job.seed,
+            "dt": base.dt,
             "policy": job.policy,
             "pendulum": job.pendulum,
             "start": start,
@@ -165,8 +165,9 @@ def _fast_sample(env: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.stack(r.payload_position[:2], axis=1), np.stack(angles, axis=1), r.loads.reserves.min(axis=0)
 
 
-def compare(pybullet: dict[str, Any], fast: dict[str, Any], dt: float) -> dict[str, Any]:
+def compare(pybullet: dict[str, Any], fast: dict[str, Any]) -> dict[str, Any]:
     """Per-episode errors over the steps before either bucks, and the bucking verdict."""
+    dt = pybullet["dt"]
     marks = [b for b in (pybullet["bucked_step"], fast["bucked_step"]) if b is not None]
     upto = min(marks) if marks else len(pybullet["payload_xy"])  # samples 0..upto-1: both upright
     xy_p, xy_f = np.array(pybullet["payload_xy"][:upto]), np.array(fast["payload_xy"][:upto])
@@ -220,6 +221,17 @@ def summarize(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+@dataclass(frozen=True)
+class AgreeCell:
+    """One cell: ``episodes`` seeds from ``seed`` of a policy, pendulum and payload range."""
+
+    policy: str
+    pendulum: str
+    episodes: int
+    payload_mass: tuple[float, float] | None = None
+    seed: int = 0
+
+
 def agree(
     policy: str,
     episodes: int,
@@ -229,12 +241,10 @@ def agree(
     workers: int = 1,
     tyre_springs: bool = True,
     progress: bool = True,
-    keep_series: int = 0,
 ) -> dict[str, Any]:
     """``episodes`` seeds from ``seed`` in both models: :func:`summarize` of them, with
-    the per-episode ``records`` and the series of the first ``keep_series`` episodes."""
-    from crane_gym.envs.common import PHYSICS_DT, value_range
-    from crane_gym.shield_eval import run_jobs
+    the per-episode ``records``."""
+    from crane_gym.envs.common import value_range
 
     as_choice(policy, "--policy", POLICIES)
     as_choice(pendulum, "--pendulum", PENDULUMS)
@@ -242,20 +252,21 @@ def agree(
         raise ValueError(f"--episodes and --workers: must be at least 1, got {episodes}, {workers}")
     if payload_mass is not None:
         payload_mass = value_range(payload_mass, "--payload-mass", 1e-3)
-    jobs = [AgreeJob(policy, pendulum, payload_mass, s) for s in range(seed, seed + episodes)]
-    played = run_jobs(jobs, workers, f"agree {pendulum} {policy} (PyBullet)", progress, episode=play_pybullet)
-    replayed = replay_fast(played, pendulum, tyre_springs)
-    dt = 10 * PHYSICS_DT  # the envs' default frame skip
-    records = [compare(p, f, dt) for p, f in zip(played, replayed, strict=True)]
+    played = play_all(AgreeCell(policy, pendulum, episodes, payload_mass, seed), workers, progress)
+    records = [compare(p, f) for p, f in zip(played, replay_fast(played, pendulum, tyre_springs), strict=True)]
     out = summarize(records)
     out.update(policy=policy, pendulum=pendulum, payload_mass=payload_mass, seed=seed, tyre_springs=tyre_springs)
     out["records"] = records
-    if keep_series:
-        out["series"] = [
-            {"seed": p["seed"], "dt": dt, "pybullet": _series(p), "fast": _series(f)}
-            for p, f in zip(played[:keep_series], replayed[:keep_series], strict=True)
-        ]
     return out
+
+
+def play_all(cell: AgreeCell, workers: int, progress: bool) -> list[dict[str, Any]]:
+    """:func:`play_pybullet` for every seed of ``cell`` (``workers`` processes)."""
+    from crane_gym.shield_eval import run_jobs
+
+    seeds = range(cell.seed, cell.seed + cell.episodes)
+    jobs = [AgreeJob(cell.policy, cell.pendulum, cell.payload_mass, s) for s in seeds]
+    return run_jobs(jobs, workers, f"{cell.pendulum} {cell.policy} (PyBullet)", progress, episode=play_pybullet)
 
 
 def _series(e: dict[str, Any]) -> dict[str, Any]:
@@ -263,15 +274,6 @@ def _series(e: dict[str, Any]) -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------------- agree-all
-@dataclass(frozen=True)
-class AgreeCell:
-    policy: str
-    pendulum: str
-    episodes: int
-    payload_mass: tuple[float, float] | None = None
-    seed: int = 0
-
-
 @dataclass(frozen=True)
 class AgreeConfig:
     """``configs/fast/agree.yaml``: the cells of ``agree-all``; ``tyre_springs`` lists
@@ -313,20 +315,13 @@ class AgreeConfig:
 def agree_all(cfg: AgreeConfig, out_dir: Path, command: str, workers: int = 2, progress: bool = True) -> list[Path]:
     """Every cell with each wheel-load model: ``agreement.json``, ``agreement.md``,
     ``overlays.png`` and ``bucking.png`` in ``out_dir``."""
-    from crane_gym.envs.common import PHYSICS_DT
-    from crane_gym.shield_eval import run_jobs
-
-    dt = 10 * PHYSICS_DT
     results, series = [], {}
     for cell in cfg.cells:
-        jobs = [
-            AgreeJob(cell.policy, cell.pendulum, cell.payload_mass, s)
-            for s in range(cell.seed, cell.seed + cell.episodes)
-        ]
-        played = run_jobs(jobs, workers, f"{cell.pendulum} {cell.policy} (PyBullet)", progress, episode=play_pybullet)
+        played = play_all(cell, workers, progress)
+        dt = played[0]["dt"]
         for springs in cfg.tyre_springs:
             replayed = replay_fast(played, cell.pendulum, springs)
-            records = [compare(p, f, dt) for p, f in zip(played, replayed, strict=True)]
+            records = [compare(p, f) for p, f in zip(played, replayed, strict=True)]
             results.append({**asdict(cell), "tyre_springs": springs, **summarize(records), "records": records})
             if springs == cfg.tyre_springs[0] and cfg.overlays:
                 series[f"{cell.pendulum}/{cell.policy}"] = [
