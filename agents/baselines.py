@@ -42,6 +42,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_float
+from crane_gym.envs.common import PAYLOAD_VELOCITY_SCALE, TARGET_SCALE
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.swing import double_pendulum_modes
 
@@ -179,7 +180,7 @@ class PointAndDrive:
         # target in the cart frame (origin: cart centre), from the payload position
         swing, _ = self._offset(o)
         payload = np.array([p.l_a, 0.0]) + radius * np.array([math.cos(beta0), math.sin(beta0)]) + swing
-        target = payload + 10.0 * np.array([o["target_x"], o["target_y"]])
+        target = payload + TARGET_SCALE * np.array([o["target_x"], o["target_y"]])
         if abs(target[1]) > self.gains.lateral_ok * radius:
             turns = [self._turn(target, gamma0, times, amps, k) for k in (0, 1)]
         else:
@@ -264,8 +265,8 @@ class PointAndDrive:
     def _settle(self, o: dict[str, float]) -> np.ndarray:
         p, lim, g = self.p, self.lim, self.gains
         offset, offset_rate = self._offset(o)
-        error = 10.0 * np.array([o["target_x"], o["target_y"]])
-        v_payload = 3.0 * np.array([o["payload_vx"], o["payload_vy"]])
+        error = TARGET_SCALE * np.array([o["target_x"], o["target_y"]])
+        v_payload = PAYLOAD_VELOCITY_SCALE * np.array([o["payload_vx"], o["payload_vy"]])
         u = g.damping * offset_rate + g.k_p * (error + offset) - g.k_v * (v_payload - offset_rate)
         beta, alpha = math.atan2(o["sin_slew"], o["cos_slew"]), o["luff"]
         radial, tangential = u[1] * math.sin(beta), u[1] * math.cos(beta)

@@ -7,6 +7,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from crane_gym.envs.common import TARGET_SCALE
+
 Policy = Callable[[np.ndarray], np.ndarray]
 
 
@@ -38,7 +40,7 @@ class AggressivePolicy:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         o = {name: float(obs[k]) for name, k in self.i.items()}
-        tx, ty = 10.0 * o["target_x"], 10.0 * o["target_y"]
+        tx, ty = TARGET_SCALE * o["target_x"], TARGET_SCALE * o["target_y"]
         distance, bearing = math.hypot(tx, ty), math.atan2(ty, tx)
         v = o["speed"] * self.speed_max
         if abs(bearing) < math.pi / 2:  # target ahead: go, brake in time
