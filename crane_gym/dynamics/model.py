@@ -25,7 +25,7 @@ Per physics substep of ``limits.dt`` (the simulation's 1/240 s by default):
      ground origin, wheel i at (x_i, y_i) lowered by u_i = z - x_i pitch + y_i roll and
      loaded with N_i = max(0, -k u_i - c u_i') while u_i < 0 (doc s. 6);
    * ``tyre_springs=False``: quasi-static, the four-equal-spring split
-     F_i = -f_z / 4 + x_i M_y / l_c^2 - y_i M_x / b_c^2 (doc s. 6).
+     F_i = -f_z / 4 + x_i M_y / l_c^2 - y_i M_x / b_c^2 (doc s. 6), the cart level.
 
 The *holding-load reserve* of support edge i is the load of the wheels off that edge
 (quasi-static: the holding moment over the edge's span, as ``StabilityModel.holding_loads``).
@@ -35,15 +35,18 @@ PyBullet env calls bucking (doc s. 6). **Wheel lift**: exactly three loaded whee
 (quasi-static: a negative four-spring load) without bucking.
 
 Beyond the stability model's point masses, the wheel loads include the boom's rotational
-D'Alembert moment (:func:`boom_inertia_moment`, a thin rod) and, in the tilt's mass
-matrix, the cable masses carried along the rigid cable by the boom tip. Left out (what
-PyBullet has): the cart's tilt in the geometry (the boom tip, the swing angles and the
-centre of mass move with it by millimetres), the cart's and the hook's rotational
-inertia beyond that, Bullet's contact and joint solver.
+D'Alembert moment (:func:`boom_inertia_moment`, a thin rod), the cart's tilt in the
+wrench's geometry (the bodies on the cart turn with it, the cable masses shift with the
+tip: :func:`tilted`) and, in the tilt's mass matrix, the cable masses carried along the
+rigid cable by the boom tip. Left out (what PyBullet has): the tilt's motion of the boom
+tip in the pendulum's forcing and in the swing angles (millimetres, at the springs'
+25 Hz), the hook's and the payload's rotational inertia, Bullet's contact and joint
+solver.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -79,6 +82,26 @@ _ACCEL_FIELDS = ("v_dot", "gamma_dot", "beta_ddot", "alpha_ddot")
 def rotate_z(v: Vec3, c: Any, s: Any) -> Vec3:
     """Rz(psi) v for c = cos psi, s = sin psi (base components to world; -s: back)."""
     return (c * v[0] - s * v[1], s * v[0] + c * v[1], v[2])
+
+
+def tilt_shift(r: Vec3, pitch: Any, roll: Any) -> Vec3:
+    """Displacement theta x r of a point r of the cart frame when the cart pitches and
+    rolls by small angles about the ground origin (theta = (roll, pitch, 0))."""
+    return (pitch * r[2], -roll * r[2], roll * r[1] - pitch * r[0])
+
+
+def tilted(r: Vec3, pitch: Any, roll: Any) -> Vec3:
+    """r + :func:`tilt_shift`: where a point of the cart frame is on the tilted cart."""
+    d = tilt_shift(r, pitch, roll)
+    return (r[0] + d[0], r[1] + d[1], r[2] + d[2])
+
+
+def on_tilted_cart(carried: Sequence[Vec3], tip: Vec3, hanging: Sequence[Vec3], pitch: Any, roll: Any) -> tuple:
+    """Body positions on a tilted cart: the ``carried`` ones (cart, boom) turn with it,
+    the ``hanging`` cable masses shift with the boom ``tip``."""
+    shift = tilt_shift(tip, pitch, roll)
+    moved = [(r[0] + shift[0], r[1] + shift[1], r[2] + shift[2]) for r in hanging]
+    return (*(tilted(r, pitch, roll) for r in carried), *moved)
 
 
 @dataclass(frozen=True)
@@ -174,20 +197,26 @@ class ReducedCrane:
         d.alpha[idx], d.beta[idx], d.psi[idx] = alpha, beta, psi
         self.payload_mass[idx] = payload_mass
         self.swing_state[:, idx] = self.pendulum.at_rest(len(idx))
-        self._rest_on_springs(idx)
+        if self.tyre_springs:
+            self._rest_on_springs(idx)  # quasi-static: the cart stays level (q = 0)
 
     def _rest_on_springs(self, idx: np.ndarray) -> None:
         """Heave, pitch and roll of cranes ``idx`` (at rest) where the push-only springs
         carry them: the plane through the loaded wheels' compressions (as the sim's reset)."""
         p, d = self.params, self.drive
         config = configuration(p, d.alpha[idx], d.beta[idx], xp=np)
-        p_c, f_r, _ = net_wrench(body_masses(p, self.payload_mass[idx]), config.positions, self.stability.gravity)
-        m_o = cross(p_c, f_r)  # at rest n_r = 0
-        q_ext = np.stack([f_r[2], m_o[1], m_o[0]])
-        forces = wheel_forces_push_only(self._split(q_ext), p)
-        for col, j in enumerate(idx):
-            on = forces[:, col] > 0.0
-            self.q[:, j] = np.linalg.lstsq(self._jacobian[on], -forces[on, col] / p.stiff, rcond=None)[0]
+        masses = body_masses(p, self.payload_mass[idx])
+        self.q[:, idx] = 0.0
+        for _ in range(2):  # level, then once more on the tilt found (it moves the centre of mass)
+            bodies = on_tilted_cart(
+                config.positions[:2], config.tip, config.positions[2:], self.q[1, idx], self.q[2, idx]
+            )
+            p_c, f_r, _ = net_wrench(masses, bodies, self.stability.gravity)
+            m_o = cross(p_c, f_r)  # at rest n_r = 0
+            forces = wheel_forces_push_only(self._split(np.stack([f_r[2], m_o[1], m_o[0]])), p)
+            for col, j in enumerate(idx):
+                on = forces[:, col] > 0.0
+                self.q[:, j] = np.linalg.lstsq(self._jacobian[on], -forces[on, col] / p.stiff, rcond=None)[0]
         self.q_dot[:, idx] = 0.0
         self.wheel_forces[:, idx] = forces
         self._u = self._lowering(self.q)
@@ -223,7 +252,8 @@ class ReducedCrane:
         cable = self.pendulum.masses_accelerations(a_tip, segs, self.payload_mass)
         masses = body_masses(p, self.payload_mass)
         cart = (p.l_com, p.b_com, 2 * p.r)
-        p_c, f_r, n_r = net_wrench(masses, (cart, boom, *positions), self.stability.gravity, (a_cart, a_boom, *cable))
+        bodies = on_tilted_cart((cart, boom), tip, positions, self.q[1], self.q[2])
+        p_c, f_r, n_r = net_wrench(masses, bodies, self.stability.gravity, (a_cart, a_boom, *cable))
         m_o = cross(p_c, f_r)
         spin = boom_inertia_moment(self.drive, p, kin[6], np)  # not in the stability model's point masses
         m_o = (m_o[0] + spin[0], m_o[1] + spin[1], m_o[2])
