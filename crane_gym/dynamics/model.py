@@ -356,6 +356,12 @@ class ReducedCrane:
                 least_wheels = np.minimum(least_wheels, np.where(forces.min(axis=0) < 0.0, 3, 4))
             reserves = far_wheel_reserves(forces)
             lowest = np.minimum(lowest, reserves.min(axis=0))
+        broken = ~(np.isfinite(self.swing_state).all(axis=0) & np.isfinite(self.q).all(axis=0))
+        if broken.any():
+            k = int(np.argmax(broken))
+            raise FloatingPointError(
+                f"reduced model blew up in crane {k} (swing or tilt not finite); a smaller swing_stride integrates it finer"
+            )
         bucked = least_wheels < 3 if mass is not None else lowest < 0.0
         return StepOutcome(bucked, (least_wheels == 3) & ~bucked, lowest)
 

@@ -40,7 +40,8 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
     single or double pendulum (RK4), the cart's heave, pitch and roll on its push-only
     tyre springs, wheel loads from the D'Alembert wrench of every body, at the
     simulation's 1/240 s substep. What it leaves out and how closely it agrees with
-    PyBullet: ``crane_gym/dynamics/model.py`` and ``results/fast/``.
+    PyBullet: ``crane_gym/dynamics/model.py`` and ``results/fast/``. A state that blows up
+    (not finite) raises ``FloatingPointError`` naming the env.
 
     ## Spaces
     ``single_action_space`` ``Box(-1, 1, (4,), float32)`` and ``single_observation_space``
@@ -78,7 +79,9 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
 
     ## Arguments
     ``num_envs`` (N, 1), ``max_episode_steps`` (720), ``autoreset`` (True),
-    ``tyre_springs`` (True; False: quasi-static wheel loads), and every argument of
+    ``tyre_springs`` (True; False: quasi-static wheel loads), ``swing_stride`` (2: the
+    swing and the wrench every second 1/240 s substep; larger is faster and coarser, see
+    ``results/fast/``), and every argument of
     ``MobileBoomCrane-v0`` but the rendering ones: ``pendulum``, ``payload_mass_range``,
     ``target_distance_range``, ``crane``, ``frame_skip``, ``limits``, ``reward_weights``,
     ``success``, ``start_luff_range``, ``start_margin_deg``, ``start_reserve_n``,
@@ -102,6 +105,7 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         max_episode_steps: int | None = DEFAULT_MAX_EPISODE_STEPS,
         autoreset: bool = True,
         tyre_springs: bool = True,
+        swing_stride: int = 2,
         **kwargs: Any,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
@@ -119,7 +123,12 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         self.start, self.terminate_on_wheel_lift = args.start, args.terminate_on_wheel_lift
         self.model = StabilityModel(self.params)
         self.crane = ReducedCrane(
-            self.params, self.limits.drive_limits(PHYSICS_DT), self.limits.steer_max, num_envs, tyre_springs
+            self.params,
+            self.limits.drive_limits(PHYSICS_DT),
+            self.limits.steer_max,
+            num_envs,
+            tyre_springs,
+            swing_stride,
         )
         self.task = DeliveryTask(
             args.target_distance_range, args.reward_weights, args.success, args.cost_margin, self.dt, (num_envs,)

@@ -181,3 +181,13 @@ def test_partial_reset_keeps_the_other_envs():
     np.testing.assert_array_equal(after[[0, 2]], before[[0, 2]])
     names = envs.unwrapped.observation_names
     assert after[1][names.index("speed")] == 0.0 and before[1][names.index("speed")] > 0.0
+
+
+def test_a_blown_up_state_raises_naming_the_env():
+    envs = make_vec(n=3)
+    envs.reset(seed=0)
+    envs.unwrapped.crane.swing_state[4, 2] = np.nan  # env 2's cable rate
+    with pytest.raises(FloatingPointError, match="crane 2"):
+        envs.step(np.zeros((3, 4), np.float32))
+    with pytest.raises(ValueError, match="swing_stride"):
+        make_vec(n=2, swing_stride=0)
