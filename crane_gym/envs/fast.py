@@ -203,7 +203,7 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
             bucked=out.bucked,
             wheel_lift=out.wheel_lift,
         )
-        terms, delivered = self.task.evaluate(step, clipped)
+        terms, delivered = self.task.evaluate(step, clipped, active=~resetting)
         cost = self.task.cost(step)
         terminated = (out.bucked | delivered | (self.terminate_on_wheel_lift & out.wheel_lift)) & ~resetting
         self._steps = np.where(resetting, 0, self._steps + 1)
@@ -244,6 +244,8 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
     def _reset_envs(self, idx: np.ndarray, options: list[dict[str, Any]]) -> None:
         """Draw (or take from ``options``) each env's start as the PyBullet env does, put
         the cranes there at rest and draw the targets."""
+        if not len(idx):
+            return
         p, lim = self.params, self.limits
         starts = [self.start.sample(self._rngs[i], self.model, o) for i, o in zip(idx, options, strict=True)]
         mass, alpha, beta, heading = (np.array(x) for x in zip(*starts, strict=True))

@@ -121,12 +121,13 @@ class DeliveryTask:
         target, xy = self.target[index], np.asarray(payload_xy)
         return np.hypot(target[..., 0] - xy[..., 0], target[..., 1] - xy[..., 1])
 
-    def evaluate(self, step: Step, action: np.ndarray) -> tuple[dict[str, Any], Any]:
-        """Reward terms (already weighted, summing to the reward) and whether delivered."""
+    def evaluate(self, step: Step, action: np.ndarray, active: Any = True) -> tuple[dict[str, Any], Any]:
+        """Reward terms (already weighted, summing to the reward) and whether delivered;
+        episodes where ``active`` is False (a batch's just-reset ones) keep their state."""
         w, s = self.weights, self.success
         distance = self.distance(step.payload_xy)
         close = (distance < s.tolerance) & (step.payload_speed < s.max_speed) & (step.swing < s.max_swing)
-        self._held = np.where(close, self._held + self.dt, 0.0)
+        self._held = np.where(active, np.where(close, self._held + self.dt, 0.0), self._held)
         delivered = close & (self._held >= s.hold_time - 1e-9)
         terms = {
             "progress": w.progress * (self._distance - distance),  # Phi = -distance, gamma = 1
@@ -136,7 +137,7 @@ class DeliveryTask:
             "effort": -w.effort * np.sum(np.square(action), axis=-1),
             "bucking": np.where(step.bucked, -w.bucking, 0.0),
         }
-        self._distance = np.asarray(distance, dtype=float)
+        self._distance = np.where(active, distance, self._distance)
         return terms, delivered
 
     def cost(self, step: Step) -> dict[str, Any]:

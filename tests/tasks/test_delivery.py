@@ -42,3 +42,17 @@ def test_batch_equals_one_by_one():
             assert {k: float(v[i]) for k, v in terms.items()} == {k: float(v) for k, v in t1.items()}
             assert {k: float(v[i]) for k, v in cost.items()} == {k: float(v) for k, v in s.cost(one).items()}
     assert delivered.all()  # the 0.5 s hold was reached, in every episode at the same step
+
+
+def test_inactive_episodes_keep_their_state():
+    """A batch's just-reset episode (inactive) neither starts its hold timer nor moves its potential."""
+    t = task((2,))
+    for i in range(2):
+        t.reset(np.random.default_rng(i), np.zeros(2), target=(0.0, 0.0), index=i)
+    still = Step(
+        np.zeros((2, 2)), np.zeros(2), np.zeros(2), np.zeros(2), np.full(2, 0.1), np.zeros(2, bool), np.zeros(2, bool)
+    )
+    active = np.array([True, False])
+    for _ in range(12):  # 0.5 s at 24 Hz
+        _, delivered = t.evaluate(still, np.zeros((2, 4)), active=active)
+    assert delivered.tolist() == [True, False]
