@@ -52,7 +52,10 @@ class SB3VecEnvAdapter(VecEnv):
 
     def reset(self) -> VecEnvObs:
         seeds = self._seeds if any(s is not None for s in self._seeds) or self._first else None
-        options = self._options[0] if self._options and self._options[0] else None
+        keys = {k for o in self._options for k in o}
+        if any(set(o) != keys for o in self._options):
+            raise ValueError(f"set_options: every env needs the same keys, got {[sorted(o) for o in self._options]}")
+        options = {k: [o[k] for o in self._options] for k in keys} or None  # one value per env
         obs, self.last_info = self.venv.reset(seed=seeds, options=options)
         self._reset_seeds()
         self._reset_options()
