@@ -212,7 +212,7 @@ class MobileBoomCraneEnv(gym.Env):
         margin = self.sim.margin(state).margin
         swing, swing_sq = swing_measures(_swing_angles(state, self.params.is_double))
         step = Step(
-            payload_xy=np.array(state.payload_position[:2]),
+            payload_xy=state.payload_position[:2],
             payload_speed=math.hypot(*state.payload_velocity),
             swing=swing,
             swing_sq=swing_sq,
@@ -221,13 +221,11 @@ class MobileBoomCraneEnv(gym.Env):
             wheel_lift=report.wheel_lifted,
         )
         terms, delivered = self.task.evaluate(step, clipped)
-        terms, delivered = {k: float(v) for k, v in terms.items()}, bool(delivered)
+        terms = {k: float(v) for k, v in terms.items()}  # plain floats already, but for the effort's numpy scalar
         reward = sum(terms.values())
         terminated = report.bucked or delivered or (self.terminate_on_wheel_lift and report.wheel_lifted)
         info = self._info(state, margin, wheel_lift=report.wheel_lifted)
-        info.update(
-            {f"reward_{k}": v for k, v in terms.items()}, **{k: float(v) for k, v in self.task.cost(step).items()}
-        )
+        info.update({f"reward_{k}": v for k, v in terms.items()}, **self.task.cost(step))
         info.update(action_clipped=int(np.count_nonzero(clipped != a)), is_success=delivered)
         if terminated:
             info["termination_reason"] = "bucking" if report.bucked else "delivered" if delivered else "wheel_lift"
@@ -273,7 +271,7 @@ class MobileBoomCraneEnv(gym.Env):
             "wheel_forces": np.array(s.wheel_forces),
             "wheel_lift": bool(wheel_lift),
             "is_success": False,
-            "distance": float(self.task.distance(s.payload_position[:2])),
+            "distance": self.task.distance(s.payload_position[:2]),
             "payload_mass": self.sim.payload_mass,
             "target": self.task.target.copy(),
         }

@@ -95,8 +95,9 @@ class DeliveryTask:
         self.cost_margin = cost_margin
         self.dt = dt
         self.target = np.zeros((*batch_shape, 2))
-        self._distance = np.zeros(batch_shape)
-        self._held = np.zeros(batch_shape)
+        # one episode: plain floats (the PyBullet env's hot path); a batch: arrays
+        self._distance: Any = np.zeros(batch_shape) if batch_shape else 0.0
+        self._held: Any = np.zeros(batch_shape) if batch_shape else 0.0
 
     def reset(
         self,
@@ -113,13 +114,18 @@ class DeliveryTask:
             direction = rng.uniform(-math.pi, math.pi)
             target = (payload_xy[0] + distance * math.cos(direction), payload_xy[1] + distance * math.sin(direction))
         self.target[index] = np.asarray(target, dtype=float)
-        self._distance[index] = self.distance(payload_xy, index)
-        self._held[index] = 0.0
+        if isinstance(index, tuple):  # the only episode
+            self._distance, self._held = self.distance(payload_xy), 0.0
+        else:
+            self._distance[index], self._held[index] = self.distance(payload_xy, index), 0.0
 
     def distance(self, payload_xy: Any, index: Any = ...) -> Any:
         """Horizontal payload-to-target distance [m] (of the episodes ``index``)."""
-        target, xy = self.target[index], np.asarray(payload_xy)
-        return np.hypot(target[..., 0] - xy[..., 0], target[..., 1] - xy[..., 1])
+        target = self.target[index]
+        if target.ndim == 1:  # one episode
+            return math.hypot(target[0] - payload_xy[0], target[1] - payload_xy[1])
+        xy = np.asarray(payload_xy)
+        return np.hypot(target[:, 0] - xy[..., 0], target[:, 1] - xy[..., 1])
 
     def evaluate(self, step: Step, action: np.ndarray, active: Any = True) -> tuple[dict[str, Any], Any]:
         """Reward terms (already weighted, summing to the reward) and whether delivered;
@@ -127,27 +133,36 @@ class DeliveryTask:
         w, s = self.weights, self.success
         distance = self.distance(step.payload_xy)
         close = (distance < s.tolerance) & (step.payload_speed < s.max_speed) & (step.swing < s.max_swing)
-        self._held = np.where(active, np.where(close, self._held + self.dt, 0.0), self._held)
+        self._held = _where(active, _where(close, self._held + self.dt, 0.0), self._held)
         delivered = close & (self._held >= s.hold_time - 1e-9)
+        effort = sum(action[..., k] * action[..., k] for k in range(action.shape[-1]))  # same order in a batch
         terms = {
             "progress": w.progress * (self._distance - distance),  # Phi = -distance, gamma = 1
-            "success": np.where(delivered, w.success, 0.0),
-            "time": np.full(distance.shape, -w.time),
+            "success": _where(delivered, w.success, 0.0),
+            "time": _where(True, -w.time, distance),  # the shape of distance
             "swing": -w.swing * step.swing_sq,
-            "effort": -w.effort * np.sum(np.square(action), axis=-1),
-            "bucking": np.where(step.bucked, -w.bucking, 0.0),
+            "effort": -w.effort * effort,
+            "bucking": _where(step.bucked, -w.bucking, 0.0),
         }
-        self._distance = np.where(active, distance, self._distance)
+        self._distance = _where(active, distance, self._distance)
         return terms, delivered
 
     def cost(self, step: Step) -> dict[str, Any]:
         """Safety-Gymnasium style cost parts; ``cost`` = 1 on bucking or a margin below
         ``cost_margin`` (a single lifted wheel is reported as a part, not a cost)."""
-        bucking = np.where(step.bucked, 1.0, 0.0)
-        low_margin = np.where(step.margin < self.cost_margin, 1.0, 0.0)
+        bucking = _where(step.bucked, 1.0, 0.0)
+        low_margin = _where(step.margin < self.cost_margin, 1.0, 0.0)
         return {
-            "cost": np.maximum(bucking, low_margin),
+            "cost": _where(step.bucked | (step.margin < self.cost_margin), 1.0, 0.0),
             "cost_bucking": bucking,
             "cost_low_margin": low_margin,
-            "cost_wheel_lift": np.where(step.wheel_lift, 1.0, 0.0),
+            "cost_wheel_lift": _where(step.wheel_lift, 1.0, 0.0),
         }
+
+
+def _where(condition: Any, a: Any, b: Any) -> Any:
+    """``a if condition else b`` for one episode's plain values, ``np.where`` for a batch
+    (any of the three an array)."""
+    if isinstance(condition, np.ndarray) or isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.where(condition, a, b)
+    return a if condition else b

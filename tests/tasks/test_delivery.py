@@ -1,6 +1,7 @@
 """The delivery task's one logic: a batch of N episodes equals N single episodes."""
 
 import numpy as np
+import pytest
 
 from crane_gym.tasks import DeliveryTask, RewardWeights, Step, SuccessCriteria
 
@@ -39,7 +40,10 @@ def test_batch_equals_one_by_one():
             one = Step(xy[i], float(speed), 0.01, 1e-4, 0.1, False, False)
             t1, d1 = s.evaluate(one, action[i])
             assert bool(delivered[i]) == bool(d1)
-            assert {k: float(v[i]) for k, v in terms.items()} == {k: float(v) for k, v in t1.items()}
+            # the same formulas; numpy's and math's hypot may differ in the last bit
+            assert {k: float(v[i]) for k, v in terms.items()} == pytest.approx(
+                {k: float(v) for k, v in t1.items()}, rel=1e-12, abs=1e-15
+            )
             assert {k: float(v[i]) for k, v in cost.items()} == {k: float(v) for k, v in s.cost(one).items()}
     assert delivered.all()  # the 0.5 s hold was reached, in every episode at the same step
 
