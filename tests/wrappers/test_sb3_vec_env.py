@@ -23,9 +23,8 @@ def test_vec_env_contract_with_same_step_resets():
     venv.seed(3)
     obs = venv.reset()
     assert obs.shape == (4, *venv.observation_space.shape) and venv.observation_space.contains(obs[0])
-    for _ in range(6):
-        actions = np.stack([venv.action_space.sample() for _ in range(4)])
-        obs, rewards, dones, infos = venv.step(actions)
+    for _ in range(6):  # at rest: nothing ends the episodes but the time limit
+        obs, rewards, dones, infos = venv.step(np.zeros((4, 4), np.float32))
         assert rewards.dtype == np.float32 and dones.dtype == bool and len(infos) == 4
     assert dones.all()  # the time limit
     for info, o in zip(infos, obs, strict=True):
