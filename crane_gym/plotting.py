@@ -101,7 +101,7 @@ def plot_agreement_bucking(cells: Sequence[dict], out: str | Path, footer: str =
     ):
         ax.bar(x + (k - 0.5) * 0.38, [100.0 * c[key] / c["episodes"] for c in cells], 0.38, label=label, color=colour)
     for xi, c in zip(x, cells, strict=True):
-        ax.text(xi, 103, f"{c['bucking_agreement']:.2f}", ha="center", fontsize=8)
+        ax.text(xi, 103, f"{c['bucking_agreement']:.3f}", ha="center", fontsize=8)
     ax.set_xticks(x, names, fontsize=7)
     ax.set_ylim(0, 112)
     ax.set_ylabel("episodes that buck [%]")
