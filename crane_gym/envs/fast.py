@@ -23,7 +23,7 @@ from crane_gym.envs.common import (
 )
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.geometry import boom_tip
-from crane_gym.tasks import RESET_OPTIONS, DeliveryTask, Step, check_options, swing_measures
+from crane_gym.tasks import DeliveryTask, Step, check_options, swing_measures
 
 #: Control steps per episode when the env truncates itself (the registered time limit).
 DEFAULT_MAX_EPISODE_STEPS = 720
@@ -338,4 +338,4 @@ def _first(info: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-__all__ = ["RESET_OPTIONS", "MobileBoomCraneFastEnv", "MobileBoomCraneFastVecEnv"]
+__all__ = ["MobileBoomCraneFastEnv", "MobileBoomCraneFastVecEnv"]
