@@ -68,6 +68,7 @@ from crane_gym.stability.geometry import (
     body_masses,
     boom_tip,
     configuration,
+    support_polygon,
     swing_angles,
     unrotate_like_cable,
 )
@@ -407,8 +408,7 @@ def wheel_forces_push_only(split: np.ndarray, params: CraneParams) -> np.ndarray
     f = split.T.copy()
     low = np.argmin(f, axis=1)
     rows = np.flatnonzero(f[np.arange(len(f)), low] < 0.0)
-    a, b = params.l_c / 2, params.b_c / 2
-    xs, ys = np.array([-a, a, a, -a]), np.array([b, b, -b, -b])
+    xs, ys = (np.array(c) for c in zip(*(w[:2] for w in support_polygon(params)), strict=True))
     for r in rows:
         on = [i for i in range(4) if i != low[r]]
         moments = np.array([f[r].sum(), (f[r] * ys).sum(), (f[r] * xs).sum()])  # what the split carries
