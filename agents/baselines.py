@@ -43,6 +43,7 @@ import numpy as np
 
 from crane_gym.configio import ConfigError, as_float
 from crane_gym.envs.common import PAYLOAD_VELOCITY_SCALE, TARGET_SCALE
+from crane_gym.errors import UserError
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.swing import double_pendulum_modes
 
@@ -292,4 +293,4 @@ def make_baseline(name: str, env, gains: BaselineGains | None = None) -> PointAn
         return ZeroVibration(env, gains=gains)
     if name == "zv-half":
         return ZeroVibration(env, gains=dataclasses.replace(gains or BaselineGains(), accel_scale=0.5))
-    raise ValueError(f"policy: expected one of {', '.join(BASELINES)}, got {name!r}")
+    raise UserError(f"policy: expected one of {', '.join(BASELINES)}, got {name!r}")

@@ -9,7 +9,7 @@ from typing import Any
 
 from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
-from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
 from crane_gym.tasks import RewardWeights
 
 RESIDUALS = ("none", *BASELINES)
@@ -150,7 +150,5 @@ class TrainConfig:
 
 
 def load_train_config(path: str | Path) -> TrainConfig:
-    """Read ``path`` (YAML) into a :class:`TrainConfig`."""
-    data = load_mapping(path)
-    reject_unknown(data, [f.name for f in fields(TrainConfig)], "")
-    return TrainConfig(**data)
+    """Read ``path`` (YAML) into a :class:`TrainConfig` (:func:`crane_gym.configio.load`)."""
+    return load(TrainConfig, path)

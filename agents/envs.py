@@ -10,7 +10,8 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.baselines import BASELINES, PointAndDrive, make_baseline
-from crane_gym.shield_eval import ENV_IDS  # importing crane_gym registers the env ids
+from crane_gym import env_id  # importing crane_gym registers the env ids
+from crane_gym.errors import UserError
 
 #: The env's action entries, in order (``MobileBoomCraneEnv``'s action table).
 ACTIONS = ("accel", "steer_rate", "slew_accel", "luff_accel")
@@ -35,14 +36,14 @@ class ResidualOnBaseline(gym.Wrapper):
     ) -> None:
         super().__init__(env)
         if not 0.0 < scale <= 2.0:
-            raise ValueError(f"residual_scale: expected 0 < scale <= 2, got {scale}")
+            raise UserError(f"residual_scale: expected 0 < scale <= 2, got {scale}")
         unknown = [a for a in actions if a not in ACTIONS]
         if unknown or not actions or len(set(actions)) != len(actions):
-            raise ValueError(f"residual_actions: expected distinct names of {', '.join(ACTIONS)}, got {list(actions)}")
+            raise UserError(f"residual_actions: expected distinct names of {', '.join(ACTIONS)}, got {list(actions)}")
         self.baseline: PointAndDrive = make_baseline(baseline, env)
         self.scale = float(scale)
         if phase not in PHASES:
-            raise ValueError(f"residual_phase: expected one of {', '.join(PHASES)}, got {phase!r}")
+            raise UserError(f"residual_phase: expected one of {', '.join(PHASES)}, got {phase!r}")
         self.index = np.array([ACTIONS.index(a) for a in actions])
         self.phase = phase
         self.action_space = spaces.Box(-1.0, 1.0, (len(actions),), np.float32)
@@ -66,7 +67,7 @@ class ResidualOnBaseline(gym.Wrapper):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         a = np.asarray(action, dtype=np.float64)
         if a.shape != self.action_space.shape or not np.all(np.isfinite(a)):
-            raise ValueError(f"action: expected {len(self.index)} finite values, got {a.tolist()}")
+            raise UserError(f"action: expected {len(self.index)} finite values, got {a.tolist()}")
         combined = self._b.astype(np.float64)
         if self.phase == "all" or self.baseline.settling:
             combined[self.index] += self.scale * np.clip(a, -1.0, 1.0)
@@ -90,13 +91,11 @@ def make_env(
     ``residual_phase``)."""
     from crane_gym.wrappers import StabilityShield
 
-    if pendulum not in ENV_IDS:
-        raise ValueError(f"pendulum: expected one of {', '.join(ENV_IDS)}, got {pendulum!r}")
-    env = gym.make(ENV_IDS[pendulum], **(env_kwargs or {}))
+    env = gym.make(env_id(pendulum), **(env_kwargs or {}))
     if shield_n is not None:
         env = StabilityShield(env, shield_n)
     if residual is not None:
         if residual not in BASELINES:
-            raise ValueError(f"residual: expected one of {', '.join(BASELINES)} or none, got {residual!r}")
+            raise UserError(f"residual: expected one of {', '.join(BASELINES)} or none, got {residual!r}")
         env = ResidualOnBaseline(env, residual, residual_scale, residual_actions, residual_phase)
     return env

@@ -5,161 +5,84 @@ One policy, one arm:
     python -m agents.evaluate --model results/models/ppo_residual_shield/seed0 --shield on --episodes 200 --seed 200000 --json
     python -m agents.evaluate --policy zv --shield off --episodes 200 --seed 200000 --json
 
-prints ``{"episodes": n, "successes": n, "buckings": n, "mean_time_s": x, ...}``. The
+prints the summary of :func:`crane_gym.experiments.rollout.summarize` (``{"episodes": n,
+"successes": n, "buckings": n, "mean_time_s": x, ...}``) with the per-episode ``records``. The
 whole comparison (every agent and baseline, shield off and on, the same seeds):
 
     python -m agents.evaluate --grid configs/eval/grid.yaml --out results
 
 writes ``evaluation.json``, ``evaluation.md`` and the figures (``agents.plots``).
-``--model`` takes a run directory of ``agents.train`` (or its ``model.zip``): the model,
-its ``config.yaml`` (which residual baseline and pendulum it was trained on) and its
-``vecnormalize.pkl``. Loading a model unpickles it: only load models from sources you
-trust.
+``--model`` takes a run directory of ``agents.train`` (or its ``model.zip``), loaded as
+``--policy model:DIR`` is everywhere (:mod:`crane_gym.experiments.policies`). Loading a
+model unpickles it: only load models from sources you trust.
 """
 
 from __future__ import annotations
 
 import argparse
-import functools
 import json
 import math
-import pickle
 import shlex
 import sys
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from agents.baselines import BASELINES
-from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load_mapping, reject_unknown
+from crane_gym import configio
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
+from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit as commit
-from crane_gym.shield_eval import delivered_pairs, play, run_jobs
+from crane_gym.experiments.policies import NAMES, model_path
+from crane_gym.experiments.rollout import (
+    Episode,
+    by_model_and_seed,
+    by_seed,
+    paired_times,
+    play,
+    run_parallel,
+    summarize,
+)
+from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
-POLICIES = (*BASELINES, "random")
+#: The named policies a grid's ``baselines`` or ``--policy`` may give.
+POLICIES = NAMES
+#: A grid's ``baselines`` when it names none.
+DEFAULT_BASELINES = (*BASELINES, "random")
 
 
 class EpisodeJob(NamedTuple):
-    policy: str  #: a baseline name, "random", or "model:DIR"
+    policy: str  #: a spec of ``crane_gym.experiments.policies`` ("model:DIR" for an agent)
     shield_n: float | None  #: the shield's buffer [N]; None: unshielded
     pendulum: str | None  #: None: the model's (or single)
     payload_mass: tuple[float, float] | None  #: None: the env's default range
     start_reserve_n: float  #: start poses keep this static holding-load reserve [N] (0: any)
     seed: int
-
-
-# ---------------------------------------------------------------------- agents
-def model_dir(path: str | Path) -> Path:
-    """The run directory of a model given as the directory or its ``model.zip``."""
-    path = Path(path)
-    folder = path.parent if path.suffix == ".zip" else path
-    if not (folder / "model.zip").is_file():
-        raise ValueError(f"--model: no model.zip in {folder}")
-    if not (folder / "config.yaml").is_file():
-        raise ValueError(f"--model: no config.yaml (the training config) in {folder}")
-    return folder
-
-
-@functools.lru_cache(maxsize=8)
-def load_agent(folder: str) -> tuple[Any, Any, Any]:
-    """(PPO model, VecNormalize statistics or None, TrainConfig) of a run directory;
-    cached per process. Unpickles: trust the source."""
-    import torch
-    from stable_baselines3 import PPO
-
-    from agents.config import load_train_config
-
-    torch.set_num_threads(1)
-    path = Path(folder)
-    cfg = load_train_config(path / "config.yaml")
-    model = PPO.load(path / "model.zip", device="cpu")
-    stats = None
-    if (path / "vecnormalize.pkl").is_file():
-        with (path / "vecnormalize.pkl").open("rb") as f:
-            stats = pickle.load(f)  # a VecNormalize without its venv: normalize_obs only
-    return model, stats, cfg
+    model: int = 0  #: which of the policy's models (the record's ``model``)
 
 
 def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
-    """The env for ``job`` and a fresh policy for it (a callable obs -> action)."""
-    from agents.baselines import make_baseline
-    from agents.envs import make_env
-    from crane_gym.recording import load_policy
+    """The env for ``job`` and a fresh policy for it (``crane_gym.experiments.policies.make``)."""
+    from crane_gym.experiments.policies import make
 
     kwargs: dict[str, Any] = {"start_reserve_n": job.start_reserve_n}
     if job.payload_mass is not None:
         kwargs["payload_mass_range"] = tuple(job.payload_mass)
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
-    if job.policy.startswith("model:"):
-        model, stats, cfg = load_agent(str(model_dir(job.policy.removeprefix("model:"))))
-        pendulum = job.pendulum or cfg.pendulum
-        if pendulum != cfg.pendulum:
-            raise ValueError(f"--pendulum: the model was trained on the {cfg.pendulum} pendulum, not {pendulum}")
-        env = make_env(
-            pendulum,
-            job.shield_n,
-            cfg.residual_name,
-            cfg.residual_scale,
-            kwargs,
-            cfg.residual_actions,
-            cfg.residual_phase,
-        )
-        return env, _AgentPolicy(model, stats)
-    env = make_env(job.pendulum or "single", job.shield_n, None, 1.0, kwargs)
-    if job.policy == "random":
-        return env, load_policy("random", env, job.seed)
-    return env, make_baseline(job.policy, env)
+    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed)
 
 
-class _AgentPolicy:
-    def __init__(self, model: Any, stats: Any) -> None:
-        self.model, self.stats = model, stats
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        if self.stats is not None:
-            obs = self.stats.normalize_obs(obs)
-        return self.model.predict(obs, deterministic=True)[0]
-
-
-# ---------------------------------------------------------------------- episodes
-def run_policy_episode(job: EpisodeJob) -> dict[str, Any]:
-    """One episode of ``job`` (``crane_gym.shield_eval.play``)."""
+def run_episode(job: EpisodeJob) -> Episode:
+    """One episode of ``job`` (``crane_gym.experiments.rollout.play``)."""
     env, policy = build(job)
     try:
-        return play(env, policy, job.seed)
+        return play(env, policy, job.seed, model=job.model)
     finally:
         env.close()
-
-
-def summarize(episodes: list[dict[str, Any]]) -> dict[str, Any]:
-    """The issue's keys first (episodes, successes, buckings, mean_time_s), then the rest."""
-    n = len(episodes)
-    times = [e["time_s"] for e in episodes if e["end"] == "delivered"]
-    steps = max(sum(e["steps"] for e in episodes), 1)
-    margins = np.array([e["min_margin_deg"] for e in episodes])
-    buckings = sum(e["end"] == "bucking" for e in episodes)
-    return {
-        "episodes": n,
-        "successes": len(times),
-        "buckings": buckings,
-        "mean_time_s": float(np.mean(times)) if times else None,
-        "median_time_s": float(np.median(times)) if times else None,
-        "success_rate": len(times) / n if n else None,
-        "bucking_rate": buckings / n if n else None,
-        "mean_return": float(np.mean([e["return"] for e in episodes])) if n else None,
-        "min_margin_deg": {
-            "min": float(margins.min()),
-            "p5": float(np.percentile(margins, 5)),
-            "median": float(np.median(margins)),
-        }
-        if n
-        else None,
-        "interventions_per_step": sum(e["interventions"] for e in episodes) / steps,
-        "infeasible_per_step": sum(e["infeasible"] for e in episodes) / steps,
-    }
 
 
 def evaluate(
@@ -172,13 +95,15 @@ def evaluate(
     start_reserve_n: float = 0.0,
     workers: int = 2,
     progress: bool = True,
-) -> list[dict[str, Any]]:
+    model: int = 0,
+) -> list[Episode]:
     """Episodes of ``policy`` on seeds ``seed .. seed + episodes - 1``."""
     jobs = [
-        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s) for s in range(seed, seed + episodes)
+        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model)
+        for s in range(seed, seed + episodes)
     ]
     arm = "shielded" if shield_n is not None else "unshielded"
-    return run_jobs(jobs, workers, f"{policy} {arm}", progress, episode=run_policy_episode)
+    return run_parallel(run_episode, jobs, workers, f"{policy} {arm}", progress)
 
 
 # ---------------------------------------------------------------------- the grid
@@ -188,7 +113,7 @@ class GridConfig:
     shield off and on, on the same seeds."""
 
     agents: dict[str, tuple[str, ...]]  #: label -> run directories, one per training seed
-    baselines: tuple[str, ...] = POLICIES
+    baselines: tuple[str, ...] = DEFAULT_BASELINES
     pendulum: str = "single"
     payload_mass: tuple[float, float] = (0.5, 2.5)
     start_reserve_n: float = 0.0  #: start poses keep this static holding-load reserve [N]
@@ -213,7 +138,7 @@ class GridConfig:
         for k, b in enumerate(base):
             as_choice(b, f"baselines[{k}]", POLICIES)
         object.__setattr__(self, "baselines", tuple(base))
-        as_choice(self.pendulum, "pendulum", ("single", "double"))
+        as_choice(self.pendulum, "pendulum", PENDULUMS)
         object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
         reserve = as_float(self.start_reserve_n, "start_reserve_n")
         if reserve < 0.0:
@@ -240,17 +165,14 @@ class GridConfig:
 
 
 def load_grid(path: str | Path) -> GridConfig:
-    data = load_mapping(path)
-    reject_unknown(data, [f.name for f in fields(GridConfig)], "")
-    if "agents" not in data:
-        raise ConfigError("agents", "missing (a mapping of label to model directories)")
-    cfg = GridConfig(**data)
+    """``configs/eval/*.yaml`` (:func:`crane_gym.configio.load`), every model directory checked."""
+    cfg = configio.load(GridConfig, path)
     for label, dirs in cfg.agents.items():
         for d in dirs:
             try:
-                model_dir(d)
-            except ValueError as exc:
-                raise ConfigError(f"agents.{label}", str(exc).removeprefix("--model: ")) from exc
+                model_path(d)
+            except UserError as exc:
+                raise ConfigError(f"agents.{label}", str(exc).split(": ", 1)[1]) from exc
     return cfg
 
 
@@ -259,16 +181,6 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
     if not values:
         return None
     return {"mean": float(np.mean(values)), "std": float(np.std(values)), "min": min(values), "max": max(values)}
-
-
-def paired_times(first: list[dict], second: list[dict], same_model: bool = True) -> dict[str, Any]:
-    """Mean delivery times over the episodes delivered in both lists of records, paired by
-    seed (and model, with ``same_model``; else each of ``second`` meets ``first``'s seed)."""
-    pairs = delivered_pairs(first, second, (lambda e: (e["model"], e["seed"])) if same_model else (lambda e: e["seed"]))
-    if not len(pairs):
-        return {"episodes": 0, "first_mean_time_s": None, "second_mean_time_s": None}
-    a, b = pairs.T
-    return {"episodes": len(pairs), "first_mean_time_s": float(a.mean()), "second_mean_time_s": float(b.mean())}
 
 
 def run_grid(cfg: GridConfig, workers: int = 2, progress: bool = True) -> dict[str, Any]:
@@ -293,8 +205,9 @@ def run_grid(cfg: GridConfig, workers: int = 2, progress: bool = True) -> dict[s
                     cfg.start_reserve_n,
                     workers,
                     progress,
+                    model=k,
                 )
-                for spec in specs
+                for k, spec in enumerate(specs)
             ]
             pooled = [e for eps in per_seed for e in eps]
             summaries = [summarize(eps) for eps in per_seed]
@@ -302,19 +215,17 @@ def run_grid(cfg: GridConfig, workers: int = 2, progress: bool = True) -> dict[s
                 **summarize(pooled),
                 "per_seed": summaries,
                 "spread": {k: _spread(summaries, k) for k in ("success_rate", "bucking_rate", "mean_time_s")},
-                "records": [
-                    {"model": k, **{key: _round(v) for key, v in e.items()}}
-                    for k, eps in enumerate(per_seed)
-                    for e in eps
-                ],
+                "records": [e.as_dict(4) for e in pooled],
             }
-        cell["shield_time_cost"] = paired_times(cell["off"]["records"], cell["on"]["records"])
+        off, on = (records(cell[arm]) for arm in ("off", "on"))
+        cell["shield_time_cost"] = paired_times(off, on, by_model_and_seed)
         cells[label] = cell
     return cells
 
 
-def _round(value: Any) -> Any:
-    return round(value, 4) if isinstance(value, float) else value
+def records(summary: dict[str, Any]) -> list[Episode]:
+    """The episodes of a cell's arm, from its JSON ``records``."""
+    return [Episode.from_dict(r) for r in summary["records"]]
 
 
 def _pct(x: float | None) -> str:
@@ -348,14 +259,14 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         f"| time vs {reference} off, same seeds [s] | return | lowest margin p5 / median [deg] | interventions / step |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    ref = cells[reference]["off"]["records"] if reference in cells else None
+    ref = records(cells[reference]["off"]) if reference in cells else None
     for label, cell in cells.items():
         for arm in ("off", "on"):
             s = cell[arm]
             m = s["min_margin_deg"]
             versus = "-"
             if ref is not None:
-                pair = paired_times(ref, s["records"], same_model=False)
+                pair = paired_times(ref, records(s), by_seed)
                 if pair["episodes"]:
                     versus = f"{pair['second_mean_time_s']:.2f} vs {pair['first_mean_time_s']:.2f} ({pair['episodes']})"
             lines.append(
@@ -384,15 +295,15 @@ def gif_seeds(cfg: GridConfig, cells: dict[str, Any]) -> list[int]:
     model) bucked without the shield, then the first evaluation seeds."""
     if cfg.gif_label is None or not cfg.gifs:
         return []
-    episodes = cells[cfg.gif_label]["off"]["records"]
-    bucked = [e["seed"] for e in episodes if e["model"] == 0 and e["end"] == "bucking"]
+    episodes = records(cells[cfg.gif_label]["off"])
+    bucked = [e.seed for e in episodes if e.model == 0 and e.outcome == "bucking"]
     rest = [s for s in range(cfg.seed, cfg.seed + cfg.episodes) if s not in bucked]
     return (bucked + rest)[: cfg.gifs]
 
 
 def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
     """The GIF policy (``cfg.gif_label``), shield off and on, on each of ``seeds``."""
-    from crane_gym.recording import write_frames
+    from crane_gym.experiments.record import write_frames
 
     if not seeds or cfg.gif_label is None:
         return []
@@ -410,7 +321,7 @@ def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
             finally:
                 env.close()
             name = cfg.gif_label.lower().replace(" ", "_")
-            path = out_dir / f"{name}_seed{seed}_shield_{arm}_{episode['end']}.gif"
+            path = out_dir / f"{name}_seed{seed}_shield_{arm}_{episode.outcome}.gif"
             write_frames(frames[::3], path, max(fps // 3, 1))  # 8 frames/s keeps the files small
             paths.append(path)
     return paths
@@ -450,13 +361,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threshold", type=float, default=DEFAULT_THRESHOLD_N, help="the shield's buffer [N]")
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=200_000, help="first evaluation seed")
-    parser.add_argument("--pendulum", choices=("single", "double"), help="default: the model's, else single")
+    parser.add_argument("--pendulum", choices=PENDULUMS, help="default: the model's, else single")
     parser.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="kg")
     parser.add_argument(
         "--start-reserve", type=float, default=0.0, help="start poses keep this static holding-load reserve [N]"
     )
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--json", action="store_true", help="print the summary as one JSON line")
+    parser.add_argument(
+        "--json", action="store_true", help="print the summary and the per-episode records as one JSON line"
+    )
     parser.add_argument("--out", type=Path, default=Path("results"), help="--grid output directory")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
@@ -473,23 +386,26 @@ def main(argv: list[str] | None = None) -> int:
             print(table(data))
             return 0
         if args.episodes < 1:
-            raise ValueError(f"--episodes: expected at least 1, got {args.episodes}")
+            raise UserError(f"--episodes: expected at least 1, got {args.episodes}")
         if not (math.isfinite(args.threshold) and args.threshold > 0):
-            raise ValueError(f"--threshold: expected a positive number of newtons, got {args.threshold}")
+            raise UserError(f"--threshold: expected a positive number of newtons, got {args.threshold}")
         if args.payload_mass is not None and not 0 < args.payload_mass[0] <= args.payload_mass[1]:
-            raise ValueError(f"--payload-mass: need 0 < LO <= HI, got {args.payload_mass}")
-        policy = f"model:{model_dir(args.model)}" if args.model else args.policy
+            raise UserError(f"--payload-mass: need 0 < LO <= HI, got {args.payload_mass}")
+        policy = f"model:{model_path(args.model, '--model')}" if args.model else args.policy
         mass = tuple(args.payload_mass) if args.payload_mass else None
         shield_n = args.threshold if args.shield else None
         if not (math.isfinite(args.start_reserve) and args.start_reserve >= 0):
-            raise ValueError(f"--start-reserve: expected a non-negative number of newtons, got {args.start_reserve}")
+            raise UserError(f"--start-reserve: expected a non-negative number of newtons, got {args.start_reserve}")
         episodes = evaluate(
             policy, shield_n, args.episodes, args.seed, args.pendulum, mass, args.start_reserve, args.workers, progress
         )
-    except ValueError as exc:
+    except UserError as exc:
         parser.error(str(exc))
     summary = summarize(episodes)
-    print(json.dumps(summary) if args.json else json.dumps(summary, indent=1))
+    if args.json:
+        print(json.dumps({**summary, "records": [e.as_dict(4) for e in episodes]}))
+    else:
+        print(json.dumps(summary, indent=1))
     return 0
 
 

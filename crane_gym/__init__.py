@@ -12,9 +12,10 @@ works in subprocess workers too):
 
 import gymnasium
 
-from crane_gym.params import CraneParams
+from crane_gym.errors import UserError
+from crane_gym.params import PENDULUMS, CraneParams
 
-__all__ = ["ENV_IDS", "FAST_ENV_IDS", "CraneParams"]
+__all__ = ["ENV_IDS", "FAST_ENV_IDS", "PENDULUMS", "CraneParams", "env_id", "pendulum_of"]
 __version__ = "0.1.0"
 
 #: Every registered id, with its keyword arguments.
@@ -41,3 +42,20 @@ for _id, _kwargs in FAST_ENV_IDS.items():
             max_episode_steps=MAX_EPISODE_STEPS,
             kwargs=_kwargs,
         )
+
+
+def env_id(pendulum: str, fast: bool = False) -> str:
+    """The registered id of the ``pendulum`` env (``PENDULUMS``), PyBullet or fast."""
+    ids = FAST_ENV_IDS if fast else ENV_IDS
+    for name, kwargs in ids.items():
+        if kwargs.get("pendulum", "single") == pendulum:
+            return name
+    raise UserError(f"pendulum: expected one of {', '.join(PENDULUMS)}, got {pendulum!r}")
+
+
+def pendulum_of(env: str) -> str:
+    """The pendulum of a registered id (``ENV_IDS`` or ``FAST_ENV_IDS``)."""
+    ids = {**ENV_IDS, **FAST_ENV_IDS}
+    if env not in ids:
+        raise UserError(f"env: expected one of {', '.join(ids)}, got {env!r}")
+    return ids[env].get("pendulum", "single")

@@ -6,15 +6,20 @@ config file fails loudly instead of silently falling back to a default.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 
+from crane_gym.errors import UserError
 
-class ConfigError(ValueError):
+T = TypeVar("T")
+
+
+class ConfigError(UserError):
     """A config or parameter value is invalid; ``field`` names it."""
 
     def __init__(self, field: str, message: str) -> None:
@@ -36,6 +41,30 @@ def load_mapping(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, Mapping):
         raise ConfigError(str(path), "the top level must be a mapping of keys to values")
     return dict(data)
+
+
+def load(cls: type[T], path: str | Path) -> T:
+    """A typed config from the YAML file ``path``: the one loader of every config.
+
+    The top level must be a mapping; keys that are not fields of the dataclass ``cls``
+    are rejected, missing ones take the defaults (a field without a default must be
+    there). ``cls.from_dict(data, where)`` builds it where the class has one (nested
+    configs), else ``cls(**data)``, whose ``__post_init__`` validates the values."""
+    data = load_mapping(path)
+    build = getattr(cls, "from_dict", None)
+    if build is not None:
+        return build(data, where=str(path))
+    names = [f.name for f in dataclasses.fields(cls)]
+    reject_unknown(data, names, "")
+    required = [
+        f.name
+        for f in dataclasses.fields(cls)
+        if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+    ]
+    for name in required:
+        if name not in data:
+            raise ConfigError(name, f"missing (a required key of {path})")
+    return cls(**data)
 
 
 def reject_unknown(data: Mapping[str, Any], allowed: Iterable[str], where: str) -> None:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from crane_gym.configio import ConfigError, as_choice, as_float, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_choice, as_float, load, reject_unknown
 
 Pendulum = Literal["single", "double"]
 PENDULUMS: tuple[str, ...] = ("single", "double")
@@ -123,4 +123,4 @@ class CraneParams:
     @classmethod
     def from_yaml(cls, path: str | Path) -> CraneParams:
         """Load ``configs/crane/*.yaml`` (``yaml.safe_load``; unknown keys rejected)."""
-        return cls.from_dict(load_mapping(path), where=str(path))
+        return load(cls, path)

@@ -134,16 +134,17 @@ def test_bad_fast_env_arguments_exit_2(capsys, argv, needle):
 
 
 def test_agree_all_config_names_the_bad_field(tmp_path):
+    from crane_gym import configio
     from crane_gym.configio import ConfigError
     from crane_gym.experiments.agree import AgreeConfig
 
     path = tmp_path / "agree.yaml"
     path.write_text("cells:\n  - {policy: zv-half, pendulum: triple, episodes: 2}\n")
     with pytest.raises(ConfigError, match=r"cells\[0\].pendulum"):
-        AgreeConfig.load(path)
+        configio.load(AgreeConfig, path)
     path.write_text("cells: []\n")
     with pytest.raises(ConfigError, match="cells"):
-        AgreeConfig.load(path)
+        configio.load(AgreeConfig, path)
 
 
 def test_bench_fast_prints_the_ratio(capsys):

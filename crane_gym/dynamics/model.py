@@ -62,6 +62,7 @@ from crane_gym.dynamics.drive import (
     point_velocity,
 )
 from crane_gym.dynamics.pendulum import Pendulum, Segment
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.stability.geometry import (
     Vec3,
@@ -165,7 +166,7 @@ class ReducedCrane:
     ) -> None:
         for name, value in (("n", n), ("swing_stride", swing_stride)):
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ValueError(f"{name}: expected a positive integer, got {value!r}")
+                raise UserError(f"{name}: expected a positive integer, got {value!r}")
         self.swing_stride = swing_stride
         self.params, self.limits, self.steer_max, self.n = params, limits, float(steer_max), n
         self.tyre_springs = bool(tyre_springs)

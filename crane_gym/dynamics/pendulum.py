@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.stability.cable import double_from_tension, single_from_tension
 from crane_gym.stability.geometry import Vec3
 
@@ -65,7 +66,7 @@ class Pendulum:
 
     def __init__(self, lengths: Sequence[float], gravity: Vec3, m1: float = 0.0) -> None:
         if len(lengths) not in (1, 2):
-            raise ValueError(f"lengths: one (single) or two (double) segments, got {len(lengths)}")
+            raise UserError(f"lengths: one (single) or two (double) segments, got {len(lengths)}")
         self.lengths = tuple(float(x) for x in lengths)
         self.gravity = gravity
         self.m1 = m1

@@ -12,6 +12,7 @@ import numpy as np
 
 from crane_gym.configio import ConfigError, as_float, reject_unknown
 from crane_gym.dynamics.drive import DriveLimits
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.tasks import RewardWeights, StartDistribution, SuccessCriteria
 
@@ -138,7 +139,7 @@ class EnvArgs:
         terminate_on_wheel_lift: bool = False,
     ) -> EnvArgs:
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
-            raise ValueError(f"frame_skip: expected a positive integer, got {frame_skip!r}")
+            raise UserError(f"frame_skip: expected a positive integer, got {frame_skip!r}")
         params = crane if isinstance(crane, CraneParams) else CraneParams.from_yaml(crane) if crane else CraneParams()
         mass_range = value_range(payload_mass_range, "payload_mass_range", 1e-3)
         lim: ActionLimits = typed(ActionLimits, limits, "limits")
@@ -169,9 +170,9 @@ def check_action(action: Any) -> np.ndarray:
     """One env's action as float64 (4,); ValueError on a wrong shape or a non-finite value."""
     a = np.asarray(action, dtype=np.float64)
     if a.shape != (4,):
-        raise ValueError(f"action: expected shape (4,), got {a.shape}")
+        raise UserError(f"action: expected shape (4,), got {a.shape}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"action: must be finite, got {a.tolist()}")
+        raise UserError(f"action: must be finite, got {a.tolist()}")
     return a
 
 

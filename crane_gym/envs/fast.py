@@ -21,6 +21,7 @@ from crane_gym.envs.common import (
     encode_observation,
     observation_names,
 )
+from crane_gym.errors import UserError
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.geometry import boom_tip
 from crane_gym.tasks import DeliveryTask, Step, check_options, swing_measures
@@ -109,11 +110,11 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         **kwargs: Any,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
-            raise ValueError(f"num_envs: expected a positive integer, got {num_envs!r}")
+            raise UserError(f"num_envs: expected a positive integer, got {num_envs!r}")
         if max_episode_steps is not None and (
             isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, int) or max_episode_steps < 1
         ):
-            raise ValueError(f"max_episode_steps: expected a positive integer or None, got {max_episode_steps!r}")
+            raise UserError(f"max_episode_steps: expected a positive integer or None, got {max_episode_steps!r}")
         args = EnvArgs.parse(**kwargs)
         self.num_envs, self.max_episode_steps, self.autoreset = num_envs, max_episode_steps, bool(autoreset)
         mode = AutoresetMode.NEXT_STEP if self.autoreset else AutoresetMode.DISABLED
@@ -153,15 +154,15 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         options = dict(options or {})
         mask = np.asarray(options.pop("reset_mask", np.ones(n, dtype=bool)))
         if mask.shape != (n,) or mask.dtype != bool:
-            raise ValueError(f"options['reset_mask']: expected {n} booleans, got shape {mask.shape} of {mask.dtype}")
+            raise UserError(f"options['reset_mask']: expected {n} booleans, got shape {mask.shape} of {mask.dtype}")
         if not self._started and not mask.all():
-            raise ValueError("options['reset_mask']: the first reset must reset every env")
+            raise UserError("options['reset_mask']: the first reset must reset every env")
         if seed is None or isinstance(seed, int):
             seeds = [None if seed is None else seed + i for i in range(n)]
         else:
             seeds = list(seed)
             if len(seeds) != n:
-                raise ValueError(f"seed: expected an int, None or {n} seeds, got {len(seeds)}")
+                raise UserError(f"seed: expected an int, None or {n} seeds, got {len(seeds)}")
         idx = np.flatnonzero(mask)
         if seed is not None or not self._started:
             for i in idx:
@@ -179,11 +180,11 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
             raise RuntimeError("MobileBoomCraneFast: call reset() before step()")
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != (self.num_envs, 4):
-            raise ValueError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
+            raise UserError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
         finite = np.isfinite(a).all(axis=1)
         if not finite.all():
             k = int(np.argmin(finite))
-            raise ValueError(f"actions: env {k} has a non-finite action {a[k].tolist()}")
+            raise UserError(f"actions: env {k} has a non-finite action {a[k].tolist()}")
         clipped = np.clip(a, -1.0, 1.0)
         resetting = self._done.copy() if self.autoreset else np.zeros(self.num_envs, dtype=bool)
         if resetting.any():  # next-step autoreset: at rest, it stays at rest under a zero command
@@ -234,9 +235,9 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
             try:
                 values = np.broadcast_to(np.asarray(value, dtype=float), shape)
             except ValueError:
-                raise ValueError(f"options[{key!r}]: expected one value or {n}, got shape {np.shape(value)}") from None
+                raise UserError(f"options[{key!r}]: expected one value or {n}, got shape {np.shape(value)}") from None
             if not np.isfinite(values).all():
-                raise ValueError(f"options[{key!r}]: must be finite")
+                raise UserError(f"options[{key!r}]: must be finite")
             for i in range(n):
                 per_env[i][key] = tuple(values[i]) if key == "target" else float(values[i])
         return per_env
@@ -250,9 +251,9 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         starts = [self.start.sample(self._rngs[i], self.model, o) for i, o in zip(idx, options, strict=True)]
         mass, alpha, beta, heading = (np.array(x) for x in zip(*starts, strict=True))
         if ((alpha < lim.luff_min) | (alpha > lim.luff_max)).any():
-            raise ValueError(f"alpha: outside the luff range [{lim.luff_min}, {lim.luff_max}] rad")
+            raise UserError(f"alpha: outside the luff range [{lim.luff_min}, {lim.luff_max}] rad")
         if (mass <= 0.0).any():
-            raise ValueError("payload_mass: must be a positive number of kg")
+            raise UserError("payload_mass: must be a positive number of kg")
         self.crane.reset(idx, alpha, beta, heading, mass)
         _, tip = boom_tip(p, alpha, beta, np)  # the payload hangs straight below the tip
         c, s = np.cos(heading), np.sin(heading)

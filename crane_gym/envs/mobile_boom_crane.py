@@ -19,6 +19,7 @@ from crane_gym.envs.common import (
     encode_observation,
     observation_names,
 )
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.sim import Command, CraneSim, CraneState
 from crane_gym.stability import StabilityModel
@@ -145,7 +146,7 @@ class MobileBoomCraneEnv(gym.Env):
         height: int = 360,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
+            raise UserError(
                 f"render_mode: expected one of {self.metadata['render_modes']} or None, got {render_mode!r}"
             )
         args = EnvArgs.parse(
@@ -183,7 +184,7 @@ class MobileBoomCraneEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
         self._scale = self.limits.scale
         self._figure = None
-        self.state: CraneState | None = None  #: the last state read (a shield filters from it)
+        self._state: CraneState | None = None
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(
@@ -193,7 +194,7 @@ class MobileBoomCraneEnv(gym.Env):
         options = check_options(options)
         rng = self.np_random
         mass, alpha, beta, heading = self.start.sample(rng, self.model, options)
-        state = self.state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)
+        state = self._state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)
         self.task.reset(rng, state.payload_position[:2], options.get("target"))
         if self.render_mode is not None:
             self.sim.set_marker(tuple(self.task.target), self.task.success.tolerance)
@@ -208,7 +209,7 @@ class MobileBoomCraneEnv(gym.Env):
         clipped = np.clip(a, -1.0, 1.0)
         command = Command(*(clipped * self._scale).tolist())
         report = self.sim.step(command, self.frame_skip)
-        state = self.state = self.sim.state()
+        state = self._state = self.sim.state()
         margin = self.sim.margin(state).margin
         swing, swing_sq = swing_measures(_swing_angles(state, self.params.is_double))
         step = Step(
@@ -251,6 +252,20 @@ class MobileBoomCraneEnv(gym.Env):
 
             plt.close(self._figure)
             self._figure = None
+
+    # ------------------------------------------------------------------ for a safety filter
+    def crane_state(self) -> CraneState:
+        """The crane's full state after the last ``reset`` or ``step`` (what
+        :class:`~crane_gym.wrappers.StabilityShield` predicts from, with ``params``,
+        ``limits``, ``dt`` and ``payload_mass``)."""
+        if self._state is None:
+            raise RuntimeError("crane_state(): call reset() first")
+        return self._state
+
+    @property
+    def payload_mass(self) -> float:
+        """The payload of the current episode [kg]."""
+        return self.sim.payload_mass
 
     # ------------------------------------------------------------------ helpers
     def _observe(self, s: CraneState, margin: float) -> np.ndarray:

@@ -26,13 +26,17 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from crane_gym.configio import ConfigError, as_choice, as_int, as_mass_range, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_choice, as_int, as_mass_range, reject_unknown
 from crane_gym.dynamics import far_wheel_reserves
+from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit
+from crane_gym.experiments.policies import NAMES
+from crane_gym.experiments.rollout import run_parallel
 from crane_gym.params import PENDULUMS
 
-#: Policies the agreement can play (``agents.baselines`` for the planned ones).
-POLICIES = ("random", "aggressive", "bang-coast-bang", "zv", "zv-half")
+#: Policies the agreement can play: the named ones of the registry (not models: a model's
+#: env wraps the crane env in its training wrappers, whose actions the replay lacks).
+POLICIES = NAMES
 #: Two buckings this close [s] agree; PyBullet runs on this long past its bucking.
 BUCKING_WINDOW_S = 0.5
 
@@ -44,16 +48,6 @@ class AgreeJob(NamedTuple):
     seed: int
 
 
-def _policy(name: str, env: Any, seed: int) -> Any:
-    if name in ("random", "aggressive"):
-        from crane_gym.recording import load_policy
-
-        return load_policy(name, env, seed)
-    from agents.baselines import make_baseline
-
-    return make_baseline(name, env)
-
-
 def _swing(state: Any, double: bool) -> list[float]:
     return [state.phi, state.theta, state.phi2, state.theta2] if double else [state.phi, state.theta]
 
@@ -63,17 +57,17 @@ def play_pybullet(job: AgreeJob) -> dict[str, Any]:
     state after reset first), and the step of its first bucking (None: none)."""
     import gymnasium
 
-    import crane_gym  # noqa: F401  (registers the ids in a fresh worker)
-    from crane_gym.shield_eval import ENV_IDS
+    import crane_gym
+    from crane_gym.experiments.policies import scripted
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
-    env = gymnasium.make(ENV_IDS[job.pendulum], **kwargs)
+    env = gymnasium.make(crane_gym.env_id(job.pendulum), **kwargs)
     try:
         base = env.unwrapped
         double = base.params.is_double
-        act = _policy(job.policy, env, job.seed)
+        act = scripted(job.policy, env, job.seed)
         obs, info = env.reset(seed=job.seed)
-        s = base.state
+        s = base.crane_state()
         start = {
             "payload_mass": info["payload_mass"],
             "alpha": s.alpha,
@@ -88,7 +82,7 @@ def play_pybullet(job: AgreeJob) -> dict[str, Any]:
             a = np.asarray(act(obs), dtype=np.float32)
             obs, _, terminated, truncated, info = base.step(a) if bucked_at is not None else env.step(a)
             steps += 1
-            s = base.state
+            s = base.crane_state()
             actions.append(a.tolist())
             xy.append(s.payload_position[:2])
             swing.append(_swing(s, double))
@@ -249,7 +243,7 @@ def agree(
     as_choice(policy, "--policy", POLICIES)
     as_choice(pendulum, "--pendulum", PENDULUMS)
     if episodes < 1 or workers < 1:
-        raise ValueError(f"--episodes and --workers: must be at least 1, got {episodes}, {workers}")
+        raise UserError(f"--episodes and --workers: must be at least 1, got {episodes}, {workers}")
     if payload_mass is not None:
         payload_mass = value_range(payload_mass, "--payload-mass", 1e-3)
     played = play_all(AgreeCell(policy, pendulum, episodes, payload_mass, seed), workers, progress)
@@ -262,11 +256,10 @@ def agree(
 
 def play_all(cell: AgreeCell, workers: int, progress: bool) -> list[dict[str, Any]]:
     """:func:`play_pybullet` for every seed of ``cell`` (``workers`` processes)."""
-    from crane_gym.shield_eval import run_jobs
 
     seeds = range(cell.seed, cell.seed + cell.episodes)
     jobs = [AgreeJob(cell.policy, cell.pendulum, cell.payload_mass, s) for s in seeds]
-    return run_jobs(jobs, workers, f"{cell.pendulum} {cell.policy} (PyBullet)", progress, episode=play_pybullet)
+    return run_parallel(play_pybullet, jobs, workers, f"{cell.pendulum} {cell.policy} (PyBullet)", progress)
 
 
 def _series(e: dict[str, Any]) -> dict[str, Any]:
@@ -284,9 +277,9 @@ class AgreeConfig:
     overlays: int = 3  #: episodes per cell whose series are kept for the overlay figure
 
     @classmethod
-    def load(cls, path: str | Path) -> AgreeConfig:
-        data = load_mapping(path)
-        reject_unknown(data, ("cells", "tyre_springs", "overlays"), str(path))
+    def from_dict(cls, data: dict[str, Any], where: str = "") -> AgreeConfig:
+        """From a YAML mapping (``crane_gym.configio.load(AgreeConfig, path)``)."""
+        reject_unknown(data, ("cells", "tyre_springs", "overlays"), where)
         raw = data.get("cells")
         if not isinstance(raw, list) or not raw:
             raise ConfigError("cells", f"expected a non-empty list, got {raw!r}")

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from crane_gym.configio import ConfigError, as_float, load_mapping, reject_unknown
+from crane_gym.configio import ConfigError, as_float, load, reject_unknown
 
 
 @dataclass(frozen=True)
@@ -74,6 +74,5 @@ class SimConfig:
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SimConfig:
-        data = load_mapping(path)
-        reject_unknown(data, [f.name for f in dataclasses.fields(cls)], str(path))
-        return cls(**data)
+        """``configs/sim/*.yaml`` (:func:`crane_gym.configio.load`)."""
+        return load(cls, path)

@@ -22,6 +22,7 @@ import pybullet as pb
 from pybullet_utils.bullet_client import BulletClient
 
 from crane_gym.dynamics.drive import ZERO_COMMAND, Command, Drive, boom_point_motion, point_acceleration
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.sim import rotations as rot
 from crane_gym.sim.builder import CraneBody, build_crane, point_inertia
@@ -57,9 +58,9 @@ def check_command(cmd: Command, cfg: SimConfig) -> None:
     limits = (cfg.accel_max, cfg.steer_rate_max, cfg.slew_accel_max, cfg.luff_accel_max)
     for name, value, limit in zip(Command._fields, cmd, limits, strict=True):
         if not math.isfinite(value):
-            raise ValueError(f"command {name}: must be finite, got {value}")
+            raise UserError(f"command {name}: must be finite, got {value}")
         if abs(value) > limit:
-            raise ValueError(f"command {name}: |{value}| exceeds the limit {limit}")
+            raise UserError(f"command {name}: |{value}| exceeds the limit {limit}")
 
 
 class SimulationError(RuntimeError):
@@ -240,7 +241,7 @@ class CraneSim:
     @staticmethod
     def _check_mass(mass: float) -> None:
         if isinstance(mass, bool) or not (isinstance(mass, (int, float)) and math.isfinite(mass) and mass > 0.0):
-            raise ValueError(f"payload_mass: must be a positive number of kg, got {mass!r}")
+            raise UserError(f"payload_mass: must be a positive number of kg, got {mass!r}")
 
     # ------------------------------------------------------------------ setup
     def set_payload_mass(self, mass: float) -> None:
@@ -270,9 +271,9 @@ class CraneSim:
         named = {"alpha": alpha, "beta": beta, "phi": phi, "theta": theta, "phi2": phi2, "theta2": theta2, "psi": psi}
         for name, value in named.items():
             if not math.isfinite(value):
-                raise ValueError(f"{name}: must be finite, got {value}")
+                raise UserError(f"{name}: must be finite, got {value}")
         if not cfg.luff_min <= alpha <= cfg.luff_max:
-            raise ValueError(f"alpha: {alpha} rad outside the luff range [{cfg.luff_min}, {cfg.luff_max}]")
+            raise UserError(f"alpha: {alpha} rad outside the luff range [{cfg.luff_min}, {cfg.luff_max}]")
         self.client.restoreState(self._initial)
         if payload_mass is not None:
             self.set_payload_mass(payload_mass)
@@ -363,7 +364,7 @@ class CraneSim:
         a bucking that lasts a single substep is reported; without, only after the last."""
         check_command(command, self.config)
         if not isinstance(substeps, int) or substeps < 1:
-            raise ValueError(f"substeps: expected a positive integer, got {substeps!r}")
+            raise UserError(f"substeps: expected a positive integer, got {substeps!r}")
         d, cfg, l_c = self.drive, self.config, self.params.l_c
         drive_motors, step_physics = self._drive_motors, self._step_physics
         least = 4

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.stability.geometry import Vec3
 
 #: One tip-over axis: unit direction a_i and the point P_{i+1} on it.
@@ -93,13 +94,13 @@ def check_support_polygon(support: np.ndarray) -> None:
     """Raise ValueError unless ``support`` (..., n, 3) is a finite convex polygon,
     clockwise seen from above, with n >= 3."""
     if support.ndim < 2 or support.shape[-1] != 3 or support.shape[-2] < 3:
-        raise ValueError(f"support: expected shape (..., n >= 3, 3), got {support.shape}")
+        raise UserError(f"support: expected shape (..., n >= 3, 3), got {support.shape}")
     if not np.all(np.isfinite(support)):
-        raise ValueError("support: points must be finite")
+        raise UserError("support: points must be finite")
     edge = np.roll(support, -1, axis=-2) - support
     turn = edge[..., 0] * np.roll(edge, -1, axis=-2)[..., 1] - edge[..., 1] * np.roll(edge, -1, axis=-2)[..., 0]
     if not np.all(turn < 0.0):
-        raise ValueError("support: points must form a convex polygon ordered clockwise seen from above")
+        raise UserError("support: points must form a convex polygon ordered clockwise seen from above")
 
 
 def force_angle_margin(support: Any, p_c: Any, f_r: Any, n_r: Any = None) -> MarginResult:
@@ -112,7 +113,7 @@ def force_angle_margin(support: Any, p_c: Any, f_r: Any, n_r: Any = None) -> Mar
     n_r = np.zeros(3) if n_r is None else np.asarray(n_r, dtype=float)
     for name, v in (("p_c", p_c), ("f_r", f_r), ("n_r", n_r)):
         if v.shape[-1:] != (3,):
-            raise ValueError(f"{name}: expected shape (..., 3), got {v.shape}")
+            raise UserError(f"{name}: expected shape (..., 3), got {v.shape}")
     points = [tuple(support[..., i, k] for k in range(3)) for i in range(support.shape[-2])]
     axes = tip_over_axes(points, np)
     comps = [tuple(v[..., k] for k in range(3)) for v in (p_c, f_r, n_r)]

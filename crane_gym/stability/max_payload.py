@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.stability.model import StabilityModel
 from crane_gym.stability.pseudo_dynamic import STATIC, Motion, worst_case
 
@@ -49,7 +50,7 @@ def max_payload(
     """Largest payload [kg] with theta* > 0 at luff ``alpha``, slew ``beta`` [rad],
     within ``xtol`` kg below the root (the value returned is still stable)."""
     if not (cap > 0.0 and xtol > 0.0):
-        raise ValueError(f"cap and xtol must be positive, got cap={cap}, xtol={xtol}")
+        raise UserError(f"cap and xtol must be positive, got cap={cap}, xtol={xtol}")
     loading = worst_case(model, alpha, beta, motion)
 
     def stable(m: np.ndarray) -> np.ndarray:

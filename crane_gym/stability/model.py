@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.stability.geometry import (
     AXIS_NAMES,
@@ -101,9 +102,9 @@ class StabilityModel:
         arrays = {k: np.asarray(v, dtype=float) for k, v in named.items()}
         for k, v in arrays.items():
             if not np.all(np.isfinite(v)):
-                raise ValueError(f"{k}: must be finite")
+                raise UserError(f"{k}: must be finite")
         if np.any(arrays["m_p"] < 0.0):
-            raise ValueError("m_p: payload mass must not be negative")
+            raise UserError("m_p: payload mass must not be negative")
         a = arrays
         config = self.configuration(a["alpha"], a["beta"], a["phi"], a["theta"], a["phi2"], a["theta2"])
         return self.evaluate(config, a["m_p"], accelerations)
@@ -121,7 +122,7 @@ class StabilityModel:
     ) -> float:
         """theta* [rad] for one state in plain floats (the same formulas as ``margin``)."""
         if not (m_p >= 0.0 and math.isfinite(alpha + beta + phi + theta + phi2 + theta2)):
-            raise ValueError(f"non-finite angle or invalid payload mass m_p = {m_p}")
+            raise UserError(f"non-finite angle or invalid payload mass m_p = {m_p}")
         config = configuration(self.params, alpha, beta, phi, theta, phi2, theta2, math)
         masses = body_masses(self.params, m_p)
         p_c, f_r, n_r = net_wrench(masses, config.positions, self.gravity, accelerations)

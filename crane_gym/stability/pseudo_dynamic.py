@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_float
+from crane_gym.errors import UserError
 from crane_gym.stability.geometry import Configuration, Vec3, boom_tip
 from crane_gym.stability.margin import MarginResult
 from crane_gym.stability.model import StabilityModel
@@ -189,7 +190,7 @@ def worst_case(model: StabilityModel, alpha: Any, beta: Any, motion: Motion) -> 
     alpha, beta = np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float)
     for name, v in (("alpha", alpha), ("beta", beta)):
         if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name}: must be finite")
+            raise UserError(f"{name}: must be finite")
     phi, theta, accelerations = _swing_and_accelerations(model, alpha, beta, motion)
     config = model.configuration(alpha, beta, phi, theta)
     accs = None if accelerations is None else accelerations(config.positions)

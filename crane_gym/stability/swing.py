@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
+
 
 def bang_coast_bang_swing(accel: Any, g: float) -> Any:
     """|phi_max| = 4 M / g for in-phase bang-coast-bang steps of magnitude M [3.15].
@@ -33,7 +35,7 @@ def slew_swing(rate: Any, radius: Any, l: float, g: float) -> Any:
     (small-angle solution of g sin phi = R w^2 cos phi + l w^2 sin phi cos phi)."""
     w2 = np.square(rate)
     if np.any(l * w2 >= g):
-        raise ValueError(f"rate: slewing at {np.max(np.abs(rate)):.3g} rad/s reaches the pendulum frequency sqrt(g/l)")
+        raise UserError(f"rate: slewing at {np.max(np.abs(rate)):.3g} rad/s reaches the pendulum frequency sqrt(g/l)")
     return radius * w2 / (g - l * w2)
 
 
@@ -44,7 +46,7 @@ def luff_swing(rate: Any, l_b: float, l: float, g: float) -> Any:
     rate = np.abs(rate)
     w2 = np.square(rate)
     if np.any(l * w2 >= g):
-        raise ValueError(f"rate: luffing at {np.max(rate):.3g} rad/s reaches the pendulum frequency sqrt(g/l)")
+        raise UserError(f"rate: luffing at {np.max(rate):.3g} rad/s reaches the pendulum frequency sqrt(g/l)")
     return l_b * w2 / (g - l * w2) * (rate / np.sqrt(g / l) + 1.0)
 
 

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from crane_gym.configio import as_float
+from crane_gym.configio import ConfigError, as_float
 from crane_gym.stability.swing import cable_deflection
 
 
@@ -32,7 +32,7 @@ class RewardWeights:
         for f in fields(self):
             value = as_float(getattr(self, f.name), f"reward_weights.{f.name}")
             if value < 0.0:
-                raise ValueError(f"reward_weights.{f.name}: must not be negative, got {value}")
+                raise ConfigError(f"reward_weights.{f.name}", f"must not be negative, got {value}")
             object.__setattr__(self, f.name, value)
 
 
@@ -50,7 +50,7 @@ class SuccessCriteria:
         for f in fields(self):
             value = as_float(getattr(self, f.name), f"success.{f.name}")
             if value < 0.0 or (value == 0.0 and f.name != "hold_time"):
-                raise ValueError(f"success.{f.name}: must be positive, got {value}")
+                raise ConfigError(f"success.{f.name}", f"must be positive, got {value}")
             object.__setattr__(self, f.name, value)
 
 

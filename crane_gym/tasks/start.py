@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.stability import StabilityModel
 
 #: Reset options a caller may set (the rest is drawn from the episode's generator).
@@ -54,7 +55,7 @@ class StartDistribution:
                 self.reserve_n == 0.0 or static_reserve(model, alpha, beta, mass) >= self.reserve_n
             ):
                 return alpha, beta
-        raise ValueError(
+        raise UserError(
             f"payload_mass_range: no start pose for {mass:.2f} kg meets start_margin_deg and start_reserve_n"
         )
 
@@ -69,5 +70,5 @@ def check_options(options: dict[str, Any] | None) -> dict[str, Any]:
     options = dict(options or {})
     unknown = set(options) - set(RESET_OPTIONS)
     if unknown:
-        raise ValueError(f"options: unknown key {sorted(unknown)[0]!r} (allowed: {', '.join(RESET_OPTIONS)})")
+        raise UserError(f"options: unknown key {sorted(unknown)[0]!r} (allowed: {', '.join(RESET_OPTIONS)})")
     return options

@@ -23,8 +23,8 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, replace
-from multiprocessing import Pool
 
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.sim import CraneSim, SimConfig
 from crane_gym.stability import Motion, StabilityModel, make_motion, max_payload, worst_beta_max_payload
@@ -62,16 +62,16 @@ class Case:
 
     def __post_init__(self) -> None:
         if self.motion not in MOTIONS:
-            raise ValueError(f"motion: expected one of {', '.join(MOTIONS)}, got {self.motion!r}")
+            raise UserError(f"motion: expected one of {', '.join(MOTIONS)}, got {self.motion!r}")
         for key, value in DEFAULTS[self.motion].items():
             if getattr(self, key) is None:
                 object.__setattr__(self, key, value)
         for key in ("accel", "speed", "rate"):
             value = getattr(self, key)
             if value is not None and not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"--{key}: must be a positive number, got {value}")
+                raise UserError(f"--{key}: must be a positive number, got {value}")
         if not 0.0 <= self.alpha_deg <= 80.0:
-            raise ValueError(f"--alpha: must lie in [0, 80] deg, got {self.alpha_deg}")
+            raise UserError(f"--alpha: must lie in [0, 80] deg, got {self.alpha_deg}")
 
     def analytic_motion(self) -> Motion:
         if self.motion == "straight":
@@ -139,23 +139,11 @@ def _evaluate_star(args: tuple[Case, CraneParams]) -> Outcome:
 
 
 def evaluate_all(cases: Sequence[Case], params: CraneParams, workers: int = 2, progress: bool = True) -> list[Outcome]:
-    """Every case, in order, on ``workers`` processes, with a progress bar."""
-    from tqdm import tqdm
+    """Every case, in order, on ``workers`` processes, with a progress bar
+    (:func:`crane_gym.experiments.rollout.run_parallel`)."""
+    from crane_gym.experiments.rollout import run_parallel
 
-    jobs = [(c, params) for c in cases]
-    bar = tqdm(total=len(jobs), desc="validate", unit="case", disable=not progress, leave=False)
-    out = []
-    if workers <= 1:
-        for job in jobs:
-            out.append(_evaluate_star(job))
-            bar.update()
-    else:
-        with Pool(workers) as pool:
-            for result in pool.imap(_evaluate_star, jobs):
-                out.append(result)
-                bar.update()
-    bar.close()
-    return out
+    return run_parallel(_evaluate_star, [(c, params) for c in cases], workers, "validate", progress, unit="case")
 
 
 def sweep(case: Case, values: Iterable[float]) -> list[Case]:

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from crane_gym.dynamics.drive import Command
+from crane_gym.errors import UserError
 
 Segment = tuple[int, Command]
 
@@ -106,7 +107,7 @@ def luff_down(accel: float, rate: float, start: float, to: float, dt: float, set
     (triangular if the distance is short), coast, brake at ``accel`` to stop at ``to``."""
     distance = start - to
     if distance <= 0.0:
-        raise ValueError(f"luff: start {start} rad must lie above the target {to} rad")
+        raise UserError(f"luff: start {start} rad must lie above the target {to} rad")
     accel, rate = abs(accel), abs(rate)
     peak = min(rate, math.sqrt(distance * accel))
     n, a = _ramp(peak, accel, dt)

@@ -152,3 +152,53 @@ def write_validation(
     ]
     (out_dir / "summary.md").write_text("\n".join(header + rows) + "\n")
     return [*written, out_dir / "validation.json", out_dir / "summary.md"]
+
+
+#: Simulated sweep [deg] where a single validation case leaves the swept angle out.
+POLAR_SWEEP = tuple(range(0, 360, 30))
+ALPHA_SWEEP = tuple(range(0, 81, 10))
+
+
+def case_chart(
+    params: CraneParams,
+    motion: str,
+    alpha: float | None = None,
+    beta: float | None = None,
+    accel: float | None = None,
+    speed: float | None = None,
+    rate: float | None = None,
+    max_kg: float = 10.0,
+) -> ValidationChart:
+    """The chart of one motion (``crane-gym validate``): static, straight and circular
+    over beta (``POLAR_SWEEP``, at luff ``alpha``, default 0) unless ``beta`` is given;
+    slew and luff over alpha (``ALPHA_SWEEP``, from slew 0 / luff start 90 deg) unless
+    ``alpha`` is given. Angles in degrees."""
+    polar = motion in ("static", "straight", "circular")
+    if alpha is None and polar:
+        alpha = 0.0
+    if beta is None and not polar:
+        beta = {"slew": 0.0, "luff": 90.0}[motion]
+    swept = POLAR_SWEEP if polar and beta is None else ALPHA_SWEEP if alpha is None else None
+    template = Case(
+        motion,
+        alpha if alpha is not None else 0.0,
+        beta if beta is not None else 0.0,
+        params.pendulum,
+        accel,
+        speed,
+        rate,
+    )
+    values = swept or ((template.beta_deg,) if polar else (template.alpha_deg,))
+    label = f"{motion} " + ", ".join(
+        f"{k} {getattr(template, k)}" for k in ("accel", "speed", "rate") if getattr(template, k) is not None
+    )
+    first = template if polar else replace(template, alpha_deg=float(values[0]))
+    return ValidationChart(
+        motion,
+        "polar" if polar else "alpha",
+        label,
+        params.pendulum,
+        max_kg,
+        tuple(float(v) for v in values),
+        ((label, first),),
+    )

@@ -12,6 +12,8 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
+from crane_gym.errors import UserError
+
 #: Per-step info entries copied into each env's info dict by default (what
 #: ``agents.callbacks.SafetyStats`` reads); the whole vector info is ``last_info``.
 DEFAULT_INFO_KEYS = ("cost", "margin_deg")
@@ -41,7 +43,7 @@ class SB3VecEnvAdapter(VecEnv):
             raise TypeError(f"SB3VecEnvAdapter: expected a gymnasium VectorEnv, got {type(venv).__name__}")
         mode = venv.metadata.get("autoreset_mode")
         if mode is not None and mode != gymnasium.vector.AutoresetMode.DISABLED:
-            raise ValueError(f"SB3VecEnvAdapter: build the vector env with autoreset=False (its mode is {mode})")
+            raise UserError(f"SB3VecEnvAdapter: build the vector env with autoreset=False (its mode is {mode})")
         self.venv = venv
         self.info_keys = tuple(info_keys)
         self.render_mode = None
@@ -54,7 +56,7 @@ class SB3VecEnvAdapter(VecEnv):
         seeds = self._seeds if any(s is not None for s in self._seeds) or self._first else None
         keys = {k for o in self._options for k in o}
         if any(set(o) != keys for o in self._options):
-            raise ValueError(f"set_options: every env needs the same keys, got {[sorted(o) for o in self._options]}")
+            raise UserError(f"set_options: every env needs the same keys, got {[sorted(o) for o in self._options]}")
         options = {k: [o[k] for o in self._options] for k in keys} or None  # one value per env
         obs, self.last_info = self.venv.reset(seed=seeds, options=options)
         self._reset_seeds()

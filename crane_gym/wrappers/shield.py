@@ -69,13 +69,14 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
 
 from crane_gym.dynamics.drive import Drive, boom_point_motion, point_acceleration
-from crane_gym.envs.mobile_boom_crane import ActionLimits, MobileBoomCraneEnv
+from crane_gym.envs.common import ActionLimits
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.sim import CraneState
 from crane_gym.stability import StabilityModel
@@ -124,7 +125,7 @@ class SafetyFilter:
         self, params: CraneParams, limits: ActionLimits, dt: float, threshold_n: float = DEFAULT_THRESHOLD_N
     ) -> None:
         if isinstance(threshold_n, bool) or not isinstance(threshold_n, (int, float)) or not 0.0 <= threshold_n < 1e4:
-            raise ValueError(f"threshold_n: must be a number of newtons in [0, 10000), got {threshold_n!r}")
+            raise UserError(f"threshold_n: must be a number of newtons in [0, 10000), got {threshold_n!r}")
         self.params, self.limits, self.dt = params, limits, dt
         self.threshold_n = float(threshold_n)
         self.model = StabilityModel(params)
@@ -314,9 +315,26 @@ class SafetyFilter:
         )
 
 
+@runtime_checkable
+class ShieldableEnv(Protocol):
+    """What the shield reads of the env it wraps (``MobileBoomCraneEnv`` provides it):
+    the crane, the action scaling and the control period at construction; the state and
+    the payload before each step."""
+
+    params: CraneParams
+    limits: ActionLimits
+    dt: float
+
+    def crane_state(self) -> CraneState: ...
+
+    @property
+    def payload_mass(self) -> float: ...
+
+
 class StabilityShield(gym.Wrapper):
-    """Filter each action of a MobileBoomCrane env through :class:`SafetyFilter`;
-    ``info["shield"]`` holds the :class:`ShieldReport` as a dict.
+    """Filter each action of a crane env (a :class:`ShieldableEnv`, such as
+    ``MobileBoomCrane-v0``) through :class:`SafetyFilter`; ``info["shield"]`` holds the
+    :class:`ShieldReport` as a dict.
 
     >>> import gymnasium, crane_gym
     >>> env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
@@ -330,18 +348,20 @@ class StabilityShield(gym.Wrapper):
     def __init__(self, env: gym.Env, threshold_n: float = DEFAULT_THRESHOLD_N) -> None:
         super().__init__(env)
         base = env.unwrapped
-        if not isinstance(base, MobileBoomCraneEnv):
-            raise TypeError(f"StabilityShield needs a MobileBoomCraneEnv, got {type(base).__name__}")
+        if not isinstance(base, ShieldableEnv):
+            raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
+        self.base: ShieldableEnv = base
         self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n)
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (4,) or not np.all(np.isfinite(a)):
-            raise ValueError(f"action: expected 4 finite values, got {a.tolist()}")
-        base = self.env.unwrapped
-        if base.state is None:
-            raise RuntimeError("StabilityShield: call reset() before step()")
-        executed, report = self.shield.filter(base.state, base.sim.payload_mass, a)
+            raise UserError(f"action: expected 4 finite values, got {a.tolist()}")
+        try:
+            state = self.base.crane_state()
+        except RuntimeError:
+            raise RuntimeError("StabilityShield: call reset() before step()") from None
+        executed, report = self.shield.filter(state, self.base.payload_mass, a)
         obs, reward, terminated, truncated, info = self.env.step(executed.astype(np.float32))
         info["shield"] = report.as_dict()
         return obs, reward, terminated, truncated, info

@@ -13,6 +13,7 @@ from agents.baselines import make_baseline
 from agents.config import TrainConfig, load_train_config
 from agents.envs import ResidualOnBaseline, make_env
 from crane_gym.configio import ConfigError
+from crane_gym.experiments.rollout import Episode
 
 CONFIGS = sorted(Path("configs/train").glob("*.yaml"))
 
@@ -180,7 +181,9 @@ def test_grid_config_rejects_missing_models(tmp_path):
 
 def test_gif_seeds_prefer_episodes_that_bucked_without_the_shield():
     cfg = evaluate.GridConfig(agents={"ppo": ("a", "b")}, episodes=5, seed=10, gifs=3)
-    records = [{"model": 0, "seed": 12, "end": "bucking"}, {"model": 1, "seed": 11, "end": "bucking"}]
+    records = [
+        Episode(seed, "bucking", 40, 1.7, -9.0, -1.0, 2.0, model=model).as_dict() for model, seed in ((0, 12), (1, 11))
+    ]
     cells = {"ppo": {"off": {"records": records}}}
     assert evaluate.gif_seeds(cfg, cells) == [12, 10, 11]
     assert evaluate.gif_seeds(evaluate.GridConfig(agents={"ppo": ("a",)}), cells) == []

@@ -66,7 +66,7 @@ def test_two_mode_shaper_cancels_both_modes():
 
 def _tip_to_target(env) -> float:
     base = env.unwrapped
-    s = base.state
+    s = base.crane_state()
     c, sn = math.cos(s.psi), math.sin(s.psi)
     tip = (s.x + c * s.tip[0] - sn * s.tip[1], s.y + sn * s.tip[0] + c * s.tip[1])
     return math.hypot(tip[0] - base.task.target[0], tip[1] - base.task.target[1])

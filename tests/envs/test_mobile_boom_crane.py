@@ -148,7 +148,7 @@ def test_start_reserve_keeps_start_poses_inside_the_shields_safe_set():
             env.reset(seed=seed)
             base = env.unwrapped
             # the shield's own prediction, crane at rest and held still
-            reserves[name].append(env.shield.predict(base.state, base.sim.payload_mass, np.zeros(4))[0])
+            reserves[name].append(env.shield.predict(base.crane_state(), base.payload_mass, np.zeros(4))[0])
     assert min(reserves["plain"]) < 50.0  # the default draws some poses below the buffer
     assert min(reserves["strict"]) >= 50.0 - 0.5  # static model vs the settled sim: within 0.5 N
     impossible = gymnasium.make("MobileBoomCrane-v0", start_reserve_n=500.0)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import crane_gym  # noqa: F401  (registers the ids)
-from crane_gym.recording import load_policy
+from crane_gym.experiments.policies import scripted as load_policy
 from crane_gym.wrappers import StabilityShield
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
@@ -91,7 +91,7 @@ def test_holding_loads_are_the_far_wheels_load_at_rest():
     far = {0: (2, 3), 1: (0, 3), 2: (0, 1), 3: (1, 2)}
     for alpha, beta, mass in ((0.4, math.pi / 2, 2.0), (0.8, 0.0, 0.5), (0.3, 2.5, 1.0), (0.6, -1.0, 1.5)):
         env.reset(seed=0, options={"payload_mass": mass, "alpha": alpha, "beta": beta, "heading": 0.0})
-        state = env.unwrapped.state
+        state = env.unwrapped.crane_state()
         loads = model.holding_loads(model.configuration(alpha, beta, xp=math), mass)
         critical = int(np.argmin(loads))
         simulated = sum(state.wheel_forces[i] for i in far[critical])
@@ -106,7 +106,7 @@ def test_predicted_swing_solves_the_linear_pendulum(pendulum):
     env = StabilityShield(gymnasium.make(env_id))
     env.reset(seed=0, options={"payload_mass": 1.0, "alpha": 0.8, "beta": 0.0, "heading": 0.0})
     shield, p = env.shield, env.unwrapped.params
-    state = env.unwrapped.state
+    state = env.unwrapped.crane_state()
     t = shield.dt * np.r_[1:60:2][:, None]
     accel = np.where(t < 0.7, 1.5, -0.8) * np.ones((1, 1))
     phi = shield._swing(state, 1.0, t, (accel, np.zeros_like(accel)))[0][:, :, 0]
@@ -146,7 +146,7 @@ def test_batched_prediction_equals_one_by_one_and_is_deterministic():
     env.reset(seed=3)
     for _ in range(10):
         env.step(np.array([0.5, 0.2, 0.5, 0.1], np.float32))
-    state, mass = env.unwrapped.state, env.unwrapped.sim.payload_mass
+    state, mass = env.unwrapped.crane_state(), env.unwrapped.payload_mass
     actions = np.random.default_rng(0).uniform(-1, 1, (12, 4))
     reserves, margins = env.shield.predict(state, mass, actions)
     one_by_one = np.array([env.shield.predict(state, mass, a) for a in actions])
@@ -164,7 +164,7 @@ def test_bad_thresholds_are_rejected(threshold):
 
 
 def test_only_crane_envs_and_finite_actions():
-    with pytest.raises(TypeError, match="MobileBoomCraneEnv"):
+    with pytest.raises(TypeError, match="needs a crane env"):
         StabilityShield(gymnasium.make("CartPole-v1"))
     env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
     with pytest.raises(RuntimeError, match="reset"):
@@ -198,8 +198,17 @@ def test_shield_eval_cli(capsys):
     argv = ["shield-eval", "--policy", "random", "--episodes", "2", "--payload-mass", "0.5", "0.6", "--json"]
     assert main([*argv, "--workers", "2"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert {"episodes", "tipovers", "successes", "mean_time_s"} <= set(result["unshielded"])
-    assert result["shielded"]["episodes"] == 2 and "interventions_per_step" in result["shielded"]
+    from crane_gym.experiments.rollout import OUTCOMES, summarize
+
+    for arm in ("unshielded", "shielded"):  # the one summary's keys (as agents.evaluate's), then the records
+        assert list(result[arm])[: len(summarize([]))] == list(summarize([]))
+        records = result[arm]["records"]
+        assert [r["seed"] for r in records] == [0, 1] and all(r["outcome"] in OUTCOMES for r in records)
+        assert result[arm]["buckings"] == sum(r["outcome"] == "bucking" for r in records)
+    assert result["shielded"]["episodes"] == 2 and all(
+        0 <= r["interventions"] <= r["steps"] for r in result["shielded"]["records"]
+    )
+    assert result["unshielded"]["records"][0]["interventions"] == 0
     assert main(argv) == 0  # one process or two: the same episodes
     assert json.loads(capsys.readouterr().out) == result
     assert main(["shield-eval", "--episodes", "0"]) == 2
@@ -207,7 +216,8 @@ def test_shield_eval_cli(capsys):
 
 def test_configs_are_validated(tmp_path):
     from crane_gym.configio import ConfigError
-    from crane_gym.shield_eval import CalibrationConfig, EvalConfig, load_config
+    from crane_gym.configio import load as load_config
+    from crane_gym.experiments.shield import CalibrationConfig, EvalConfig
 
     assert load_config(CalibrationConfig, "configs/shield/calibrate.yaml").thresholds_n[0] > 0
     assert load_config(EvalConfig, "configs/shield/eval.yaml").episodes * 4 >= 1000

@@ -10,8 +10,8 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 import crane_gym  # noqa: F401
+from agents.callbacks import StoreExecutedActions
 from crane_gym.wrappers import StabilityShield
-from crane_gym.wrappers.sb3 import StoreExecutedActions
 
 
 def make_env():

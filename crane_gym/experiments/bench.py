@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
 from crane_gym.sim import Command
 from crane_gym.stability import StabilityModel, Straight, max_payload
@@ -130,7 +131,7 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
         shielded_rate, interventions = _env_rate(shielded_env, actions, repeat)
         # the prediction alone, from the state the run ended in: one action (every step)
         # and the 81-action grid (the second stage of a search)
-        state, mass = shielded_env.unwrapped.state, shielded_env.unwrapped.sim.payload_mass
+        state, mass = shielded_env.unwrapped.crane_state(), shielded_env.unwrapped.payload_mass
         predict, grid = shielded_env.shield.predict, actions[:81]
         shielded = {
             "shielded_env_steps_per_s": shielded_rate,
@@ -246,9 +247,9 @@ def run(
     target: str, states: int, repeat: int, shield: bool = False, num_envs: int = 1024, ppo_steps: int = 0
 ) -> dict[str, Any]:
     if states < 1 or repeat < 1:
-        raise ValueError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
+        raise UserError(f"--states and --repeat must be at least 1, got {states} and {repeat}")
     if num_envs < 1 or ppo_steps < 0:
-        raise ValueError(f"--num-envs must be at least 1 and --ppo-steps not negative, got {num_envs}, {ppo_steps}")
+        raise UserError(f"--num-envs must be at least 1 and --ppo-steps not negative, got {num_envs}, {ppo_steps}")
     if target == "stability":
         return bench_stability(states, repeat)
     if target == "sim":

@@ -1,0 +1,91 @@
+"""``shield-eval``, ``shield-eval-all``, ``shield-calibrate``: the stability shield's experiments."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from crane_gym.cli.common import at_least, emit
+from crane_gym.params import PENDULUMS
+
+
+def cmd_shield_eval(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.shield import shield_eval
+    from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+
+    at_least(args.episodes, "--episodes")
+    at_least(args.workers, "--workers")
+    mass = tuple(args.payload_mass) if args.payload_mass else None
+    threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
+    result = shield_eval(args.pendulum, args.policy, args.episodes, mass, threshold, args.seed, args.workers)
+    lines = []
+    for arm, r in result.items():
+        shown = {k: v for k, v in r.items() if k != "records"}
+        lines.append(f"{arm:16s} " + ", ".join(f"{k} {v}" for k, v in shown.items()))
+    emit(args, result, "\n".join(lines))
+
+
+def cmd_shield_eval_all(args: argparse.Namespace) -> None:
+    from crane_gym import configio
+    from crane_gym.experiments.shield import EvalConfig, evaluate_all
+
+    cfg = configio.load(EvalConfig, args.config)
+    command = (
+        f"crane-gym shield-eval-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
+    )
+    for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers):
+        print(f"wrote {path}")
+
+
+def cmd_shield_calibrate(args: argparse.Namespace) -> None:
+    from crane_gym import configio
+    from crane_gym.experiments.shield import CalibrationConfig, calibrate
+
+    cfg = configio.load(CalibrationConfig, args.config)
+    result = calibrate(cfg, args.workers)
+    result["command"] = f"crane-gym shield-calibrate --config {Path(args.config).as_posix()}" + (
+        f" --out {Path(args.out).as_posix()}" if args.out else ""
+    )
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
+    lines = [
+        f"{t['threshold_n']:g} N: first bucking in episode {t['episodes']} of {t['of']}"
+        if t["bucked"]
+        else f"{t['threshold_n']:g} N: no bucking in {t['of']} episodes"
+        for t in result["tried"]
+    ]
+    lines.append(f"chosen: {result['chosen_threshold_n']} N")
+    lines += [f"held-out {cell}: {r}" for cell, r in result.get("held_out", {}).items()]
+    emit(args, result, "\n".join(lines))
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("shield-eval", help="the same policy and seeds with and without the stability shield")
+    p.add_argument(
+        "--policy",
+        default="aggressive",
+        help="random, aggressive, bang-coast-bang, zv, zv-half, or model:RUN_DIR|ZIP (trusted files only)",
+    )
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
+    p.add_argument("--pendulum", choices=PENDULUMS, default="single")
+    p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the calibrated one)")
+    p.add_argument("--seed", type=int, default=0, help="first episode seed")
+    p.add_argument("--workers", type=int, default=1, help="processes")
+    p.add_argument("--json", action="store_true", help="the summaries and per-episode records as one JSON line")
+    p.set_defaults(func=cmd_shield_eval)
+
+    p = sub.add_parser("shield-eval-all", help="every cell of a config with and without the shield (results/shield)")
+    p.add_argument("--config", default="configs/shield/eval.yaml")
+    p.add_argument("--out-dir", default="results/shield")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.set_defaults(func=cmd_shield_eval_all)
+
+    p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")
+    p.add_argument("--config", default="configs/shield/calibrate.yaml")
+    p.add_argument("--out", metavar="FILE.json", help="also write the result here")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_calibrate)

@@ -1,0 +1,165 @@
+"""The policy registry: every command (``shield-eval``, ``record``, ``agree``,
+``agents.evaluate``) names a policy the same way and builds it here.
+
+| spec | policy |
+|---|---|
+| ``random`` | uniform random actions, seeded with the episode's seed |
+| ``aggressive`` | :class:`crane_gym.policies.AggressivePolicy`: full acceleration, a stress test |
+| ``bang-coast-bang``, ``zv``, ``zv-half`` | the planners of :mod:`agents.baselines` |
+| ``model:PATH`` | a PPO model: a run directory of ``agents.train`` (or its ``model.zip``), played on the env it was trained on (pendulum, residual wrapper, ``VecNormalize`` statistics, from its ``config.yaml``); or a bare stable-baselines3 zip without a ``config.yaml`` beside it, played on the plain env |
+
+Loading a model unpickles it (the zip and ``vecnormalize.pkl``): load models only from
+sources you trust.
+"""
+
+from __future__ import annotations
+
+import functools
+import pickle
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.baselines import BASELINES
+from crane_gym.errors import UserError
+
+SCRIPTED = ("random", "aggressive")
+#: Every named policy (a model is ``model:PATH``).
+NAMES = (*SCRIPTED, *BASELINES)
+MODEL = "model:"
+
+
+def check_policy(spec: Any, field: str = "--policy") -> str:
+    """``spec`` if it names a policy (a model's path must hold one), else a UserError."""
+    if isinstance(spec, str) and spec.startswith(MODEL):
+        model_path(spec.removeprefix(MODEL), field)
+        return spec
+    if spec not in NAMES:
+        raise UserError(f"{field}: expected one of {', '.join(NAMES)} or model:PATH, got {spec!r}")
+    return spec
+
+
+def model_path(path: str | Path, field: str = "--policy") -> Path:
+    """The run directory of a model given as the directory or its ``model.zip``; a zip
+    without a ``config.yaml`` beside it is returned as the file (a bare model)."""
+    path = Path(path)
+    if path.is_dir():
+        if not (path / "model.zip").is_file():
+            raise UserError(f"{field}: no model.zip in {path}")
+        if not (path / "config.yaml").is_file():
+            raise UserError(f"{field}: no config.yaml (the training config) in {path}")
+        return path
+    if path.suffix != ".zip" or not path.is_file():
+        raise UserError(f"{field}: expected a run directory or a model .zip file, got {path}")
+    return path.parent if (path.parent / "config.yaml").is_file() and path.name == "model.zip" else path
+
+
+@dataclass(frozen=True)
+class Agent:
+    """A loaded PPO model and what it was trained with."""
+
+    model: Any  #: stable_baselines3.PPO
+    stats: Any  #: VecNormalize (observation statistics) or None
+    config: Any  #: agents.config.TrainConfig, or None for a bare zip
+
+
+@functools.lru_cache(maxsize=8)
+def load_agent(path: str) -> Agent:
+    """The model at ``path`` (:func:`model_path`), cached per process. Unpickles: trust
+    the source."""
+    import torch
+
+    from agents.config import load_train_config
+
+    torch.set_num_threads(1)
+    where = model_path(path)
+    if where.suffix == ".zip":
+        return Agent(_load_zip(where), None, None)
+    stats = None
+    if (where / "vecnormalize.pkl").is_file():
+        with (where / "vecnormalize.pkl").open("rb") as f:
+            stats = pickle.load(f)  # a VecNormalize without its venv: normalize_obs only
+    return Agent(_load_zip(where / "model.zip"), stats, load_train_config(where / "config.yaml"))
+
+
+def _load_zip(path: Path) -> Any:
+    from stable_baselines3 import PPO
+
+    try:
+        return PPO.load(path, device="cpu")
+    except Exception as exc:  # a zip that is not an SB3 model: name the file, not the unpickler's internals
+        raise UserError(f"--policy: {path} is not a stable-baselines3 PPO model ({type(exc).__name__})") from exc
+
+
+class AgentPolicy:
+    """A model's deterministic action, the observation normalized as in training."""
+
+    def __init__(self, agent: Agent) -> None:
+        self.agent = agent
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        if self.agent.stats is not None:
+            obs = self.agent.stats.normalize_obs(obs)
+        return self.agent.model.predict(obs, deterministic=True)[0]
+
+
+def scripted(name: str, env: Any, seed: int) -> Any:
+    """A named policy (not a model) for ``env``; ``random`` draws from the action space
+    seeded with ``seed``."""
+    if name == "random":
+        env.action_space.seed(seed)
+        return lambda obs: env.action_space.sample()
+    if name == "aggressive":
+        from crane_gym.policies import AggressivePolicy
+
+        return AggressivePolicy.for_env(env)
+    if name in BASELINES:
+        from agents.baselines import make_baseline
+
+        return make_baseline(name, env)
+    raise UserError(f"--policy: expected one of {', '.join(NAMES)}, got {name!r}")
+
+
+def make(
+    spec: str,
+    pendulum: str | None = None,
+    shield_n: float | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+    seed: int = 0,
+) -> tuple[Any, Any]:
+    """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
+    ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at
+    ``shield_n`` newtons (None: not), and for a run directory the residual wrapper it was
+    trained with."""
+    from agents.envs import make_env
+
+    check_policy(spec)
+    kwargs = dict(env_kwargs or {})
+    if not spec.startswith(MODEL):
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs)
+        return env, scripted(spec, env, seed)
+    agent = load_agent(spec.removeprefix(MODEL))
+    cfg = agent.config
+    if cfg is None:
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs)
+    else:
+        if pendulum is not None and pendulum != cfg.pendulum:
+            raise UserError(f"pendulum: the model was trained on the {cfg.pendulum} pendulum, not {pendulum}")
+        env = make_env(
+            cfg.pendulum,
+            shield_n,
+            cfg.residual_name,
+            cfg.residual_scale,
+            kwargs,
+            cfg.residual_actions,
+            cfg.residual_phase,
+        )
+    if agent.model.observation_space.shape != env.observation_space.shape:
+        env.close()
+        raise UserError(
+            f"--policy: the model takes observations of shape {agent.model.observation_space.shape}, "
+            f"the env gives {env.observation_space.shape}"
+        )
+    return env, AgentPolicy(agent)

@@ -1,0 +1,200 @@
+"""Episodes: the one loop, record, runner and summary of every experiment driver.
+
+* :func:`play` runs one episode of a policy in an env and returns an :class:`Episode`;
+  ``shield-eval``, ``shield-calibrate``, ``agents.evaluate``, ``record`` and the GIFs of
+  a grid all play through it.
+* :func:`run_parallel` maps a module-level function over jobs in a process pool with a
+  progress bar, in order (the same job gives the same result whatever the pool size);
+  the episode drivers and the validation sweep run on it.
+* :func:`summarize` is the one summary of a batch of episodes (the same keys in every
+  JSON); :func:`paired_times` the one comparison of delivery times on shared seeds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Iterable, Sequence
+from dataclasses import asdict, dataclass, fields
+from multiprocessing import Pool
+from typing import Any, Literal, TypeVar, get_args
+
+import numpy as np
+
+from crane_gym.errors import UserError
+
+#: How an episode ended: the payload delivered, the crane bucked, a wheel lifted (only
+#: with the env's ``terminate_on_wheel_lift``), or the time ran out (the env's time
+#: limit, or ``max_steps`` of :func:`play`).
+Outcome = Literal["delivered", "bucking", "wheel_lift", "time_limit"]
+OUTCOMES: tuple[str, ...] = get_args(Outcome)
+
+J = TypeVar("J")
+R = TypeVar("R")
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One played episode. In JSON (:meth:`as_dict`) ``return_`` is ``"return"``."""
+
+    seed: int
+    outcome: Outcome
+    steps: int  #: control steps
+    time_s: float  #: steps times the control period [s]
+    return_: float  #: sum of rewards
+    min_margin_deg: float  #: lowest force-angle margin seen, the start included [deg]
+    payload_mass: float  #: [kg]
+    interventions: int = 0  #: steps at which the stability shield changed the action
+    infeasible: int = 0  #: steps at which the shield found no predicted-safe action
+    model: int = 0  #: which of a policy's models played it (one per training seed)
+
+    def __post_init__(self) -> None:
+        if self.outcome not in OUTCOMES:
+            raise ValueError(f"outcome: expected one of {', '.join(OUTCOMES)}, got {self.outcome!r}")
+
+    def as_dict(self, digits: int | None = None) -> dict[str, Any]:
+        """The JSON record; floats rounded to ``digits`` if given."""
+        data = asdict(self)
+        data["return"] = data.pop("return_")
+        if digits is not None:
+            data = {k: round(v, digits) if isinstance(v, float) else v for k, v in data.items()}
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Episode:
+        """The inverse of :meth:`as_dict`."""
+        names = {f.name for f in fields(cls)}
+        values = {("return_" if k == "return" else k): v for k, v in data.items()}
+        return cls(**{k: v for k, v in values.items() if k in names})
+
+
+def play(
+    env: Any,
+    policy: Callable[[np.ndarray], Any],
+    seed: int,
+    frames: list | None = None,
+    max_steps: int | None = None,
+    model: int = 0,
+) -> Episode:
+    """One episode from ``env.reset(seed=seed)`` until it terminates, is truncated, or
+    ``max_steps`` control steps have run. ``policy`` maps an observation to an action; a
+    ``policy.reset()`` is called after the env's reset where the policy has one. With
+    ``frames``, ``env.render()`` after the reset and each step is appended to it."""
+    obs, info = env.reset(seed=seed)
+    if hasattr(policy, "reset"):
+        policy.reset()
+    if frames is not None:
+        frames.append(env.render())
+    steps = interventions = infeasible = 0
+    ret, lowest, done = 0.0, info["margin_deg"], False
+    while not done and (max_steps is None or steps < max_steps):
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        if frames is not None:
+            frames.append(env.render())
+        steps += 1
+        ret += float(reward)
+        lowest = min(lowest, info["margin_deg"])
+        if "shield" in info:
+            interventions += bool(info["shield"]["intervened"])
+            infeasible += bool(info["shield"]["infeasible"])
+        done = terminated or truncated
+    return Episode(
+        seed=seed,
+        outcome=info.get("termination_reason", "time_limit"),
+        steps=steps,
+        time_s=steps * env.unwrapped.dt,
+        return_=ret,
+        min_margin_deg=float(lowest),
+        payload_mass=float(info["payload_mass"]),
+        interventions=interventions,
+        infeasible=infeasible,
+        model=model,
+    )
+
+
+def run_parallel(
+    fn: Callable[[J], R],
+    jobs: Sequence[J],
+    workers: int,
+    desc: str,
+    progress: bool = True,
+    unit: str = "episode",
+    stop: Callable[[R], bool] | None = None,
+) -> list[R]:
+    """``fn(job)`` for each of ``jobs``, in order, on ``workers`` processes (1: in this
+    process; ``fn`` must then still be a module-level function to run in a pool), with a
+    tqdm bar. With ``stop``, the batch ends at the first result for which it is true and
+    returns the results so far (that one included)."""
+    from tqdm import tqdm
+
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise UserError(f"--workers: expected at least 1, got {workers!r}")
+    out: list[R] = []
+    with tqdm(total=len(jobs), desc=desc, unit=unit, disable=not progress, leave=False) as bar:
+        pool = Pool(workers) if workers > 1 and len(jobs) > 1 else None
+        try:
+            results: Iterable[R] = pool.imap(fn, jobs) if pool else map(fn, jobs)
+            for result in results:
+                out.append(result)
+                bar.update()
+                if stop is not None and stop(result):
+                    break
+        finally:
+            if pool:
+                pool.terminate()
+                pool.join()
+    return out
+
+
+def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
+    """Counts and means of a batch: ``episodes``, ``successes`` (delivered), ``buckings``,
+    delivery times (mean, median), rates, ``time_limits`` (the rest: time limits and
+    wheel lifts), mean return, the lowest margin
+    (min, 5th percentile, median over the episodes) and the shield's interventions and
+    infeasible steps per step (0 unshielded)."""
+    n = len(episodes)
+    times = [e.time_s for e in episodes if e.outcome == "delivered"]
+    buckings = sum(e.outcome == "bucking" for e in episodes)
+    steps = max(sum(e.steps for e in episodes), 1)
+    margins = np.array([e.min_margin_deg for e in episodes])
+    return {
+        "episodes": n,
+        "successes": len(times),
+        "buckings": buckings,
+        "mean_time_s": float(np.mean(times)) if times else None,
+        "median_time_s": float(np.median(times)) if times else None,
+        "success_rate": len(times) / n if n else None,
+        "bucking_rate": buckings / n if n else None,
+        "time_limits": n - len(times) - buckings,
+        "mean_return": float(np.mean([e.return_ for e in episodes])) if n else None,
+        "min_margin_deg": {
+            "min": float(margins.min()),
+            "p5": float(np.percentile(margins, 5)),
+            "median": float(np.median(margins)),
+        }
+        if n
+        else None,
+        "interventions_per_step": sum(e.interventions for e in episodes) / steps,
+        "infeasible_per_step": sum(e.infeasible for e in episodes) / steps,
+    }
+
+
+def by_seed(e: Episode) -> Hashable:
+    return e.seed
+
+
+def by_model_and_seed(e: Episode) -> Hashable:
+    return e.model, e.seed
+
+
+def paired_times(
+    first: Sequence[Episode], second: Sequence[Episode], key: Callable[[Episode], Hashable] = by_seed
+) -> dict[str, Any]:
+    """Mean delivery times over the episodes delivered in both batches, paired by ``key``
+    (default: the seed; each of ``second`` meets the ``first`` episode with its key)."""
+    done = {key(e): e.time_s for e in first if e.outcome == "delivered"}
+    pairs = np.array(
+        [(done[key(e)], e.time_s) for e in second if e.outcome == "delivered" and key(e) in done], dtype=float
+    ).reshape(-1, 2)
+    if not len(pairs):
+        return {"episodes": 0, "first_mean_time_s": None, "second_mean_time_s": None}
+    a, b = pairs.T
+    return {"episodes": len(pairs), "first_mean_time_s": float(a.mean()), "second_mean_time_s": float(b.mean())}
