@@ -28,8 +28,7 @@ class ResidualOnBaseline(gym.Wrapper):
     ``actions`` (its action space has one per name), and with ``phase="settle"`` only in
     the settle phase: the baseline's plan is open loop, so a correction during it
     integrates into a position (or, steering, heading) error that the settle phase must
-    then take out, and 150k-step PPO runs that corrected the plan learned worse
-    deliveries and more tip-overs than the baseline's (``results/models/README.md``)."""
+    then take out (what PPO runs that corrected the plan learned: ``results/models/README.md``)."""
 
     def __init__(
         self, env: gym.Env, baseline: str, scale: float, actions: tuple[str, ...] = ACTIONS, phase: str = "all"

@@ -153,3 +153,31 @@ def test_bench_fast_prints_the_ratio(capsys):
     assert code == 0 and {"fast_env_steps_per_s", "pybullet_env_steps_per_s", "ratio"} <= set(data)
     assert data["ratio"] == pytest.approx(data["fast_env_steps_per_s"] / data["pybullet_env_steps_per_s"])
     assert data["double"]["fast_env_steps_per_s"] > 0
+
+
+def test_only_user_errors_exit_2(capsys, monkeypatch):
+    """Bad input is one line and exit 2; a bug (any other exception) keeps its traceback."""
+    import crane_gym.cli.stability as stability
+
+    assert main(["margin", "--alpha", "0", "--beta", "0", "--payload", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--payload" in err
+
+    def broken(args):
+        raise ValueError("an internal bug")
+
+    monkeypatch.setattr(stability, "cmd_margin", broken)
+    from crane_gym.cli import build_parser
+
+    args = build_parser().parse_args(["margin", "--alpha", "0", "--beta", "0", "--payload", "1"])
+    assert args.func is broken
+    with pytest.raises(ValueError, match="internal bug"):
+        main(["margin", "--alpha", "0", "--beta", "0", "--payload", "1"])
+
+
+def test_record_errors_are_one_line(capsys, tmp_path):
+    assert main(["record", "--out", "/proc/x.gif", "--steps", "2"]) == 2
+    assert "--out: cannot write /proc/x.gif" in capsys.readouterr().err
+    assert main(["record", "--out", str(tmp_path / "x.png")]) == 2
+    assert main(["record", "--policy", "greedy", "--out", str(tmp_path / "x.gif")]) == 2
+    assert "--policy" in capsys.readouterr().err

@@ -84,3 +84,27 @@ def test_yaml_values_are_not_evaluated(tmp_path):
 def test_params_are_immutable(lab):
     with pytest.raises(AttributeError):
         lab.m_c = 3.0
+
+
+def test_one_loader_for_every_config(tmp_path):
+    """configio.load: unknown and missing keys name the field; from_dict where a class has one."""
+    from dataclasses import dataclass
+
+    from crane_gym import configio
+
+    @dataclass(frozen=True)
+    class Cfg:
+        name: str
+        n: int = 1
+
+    path = tmp_path / "c.yaml"
+    path.write_text("name: a\nn: 3\n")
+    assert configio.load(Cfg, path) == Cfg("a", 3)
+    path.write_text("n: 3\n")
+    with pytest.raises(ConfigError, match=r"^name: missing"):
+        configio.load(Cfg, path)
+    path.write_text("name: a\nm: 3\n")
+    with pytest.raises(ConfigError, match=r"^m: unknown key"):
+        configio.load(Cfg, path)
+    path.write_text("l: 1.2\n")
+    assert configio.load(CraneParams, path) == CraneParams(l=1.2)  # through CraneParams.from_dict

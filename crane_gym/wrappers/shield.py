@@ -10,14 +10,14 @@ to fall back on.
 
 **What "too close" means.** The force-angle measure's holding moment about each support
 edge (the numerator of theta_i, ``stability/margin.py``) over the edge's span is the load
-the wheels away from that edge carry (``StabilityModel.holding_loads``; it matches the
-simulated tyre forces at rest within 3 N, ``tests/wrappers/test_shield.py``). An action
-is safe when its predicted worst *holding-load reserve* is at least ``threshold_n``. The
+the wheels away from that edge carry (``StabilityModel.holding_loads``; checked against
+the simulated tyre forces at rest in ``tests/wrappers/test_shield.py``). An action is
+safe when its predicted worst *holding-load reserve* is at least ``threshold_n``. The
 reserve and not the angle: what the prediction leaves out (the tyre springs' dynamic
 response, the bodies' rotational inertia) moves wheel loads by newtons, and the same
-10-20 N is 2 deg of margin with the centre of mass high and 10 deg with it low, so no
-angle buffer fits all poses (one-off: an angle buffer of 6 deg still let 5 of 8
-heavy-payload random episodes buck). The worst force-angle margin is reported alongside, in degrees.
+newtons are a few degrees of margin with the centre of mass high and many with it low,
+so no angle buffer fits all poses (results/shield/README.md). The worst force-angle
+margin is reported alongside, in degrees.
 
 The prediction, from the current state, for every candidate action at once:
 
@@ -29,12 +29,9 @@ The prediction, from the current state, for every candidate action at once:
 * **Kick**: the step's first instant, with the change of commanded acceleration from the
   last physics step amplified by the overshoot of the crane's heave mode on its tyre
   springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the four
-  springs together (0.31 for the lab crane; on four wheels a base-acceleration step in
-  the simulation overshoots its quasi-static wheel-load change by 17-25%, a one-off
-  measurement). Known gap: on three wheels (one lifted) the cart's pitch and roll
-  couple, and a step can first move a wheel load the other way (one-off: a +-2 m/s^2
-  step whose quasi-static change on the light front wheel is +10 N dipped it by 32 N);
-  the buffer absorbs this.
+  springs together. Known gap: on three wheels (one lifted) the cart's pitch and roll
+  couple, and a step can first move a wheel load the other way; the buffer absorbs this
+  (both measured in results/shield/README.md).
 * **Swing** (``_swing``): the linearized pendulum, single or double ([4.1]-[4.2], the
   double's two modes rather than the doc's one-line approximation), driven by the tip
   acceleration held over each interval and solved exactly mode by mode from the current
@@ -42,10 +39,10 @@ The prediction, from the current state, for every candidate action at once:
 * **Cable force**: the cable masses pull along their segments with the tensions of
   ``stability/cable.py`` (centripetal terms from the predicted rates): a swinging payload
   presses hardest as it passes the bottom, which a quasi-static box of swing angles
-  misses (that let the crane buck at a predicted 1-3 deg with a 0.4 rad swing).
+  misses.
 * **Small-swing envelope**: a predicted swing beyond ``SWING_MAX`` is unsafe however
   good the loads look, as the linear pendulum is not trusted there (without it the
-  aggressive policy wound the payload up to 2.4 rad).
+  aggressive policy winds the payload up far beyond it).
 
 The buffer covers what remains: ``crane-gym shield-calibrate`` picks the smallest with no
 bucking on calibration seeds and checks it on held-out seeds (``results/shield/``).
@@ -60,7 +57,7 @@ Which action a learner sees: stable-baselines3 stores the action its policy prop
 (the wrapper sits inside the env), so PPO learns as if its action had been executed
 while the shield quietly corrected it, and may come to lean on the shield;
 ``info["shield"]["executed"]`` carries the executed one, and the callback
-``crane_gym.wrappers.sb3.StoreExecutedActions`` stores that instead (its docstring says
+``agents.callbacks.StoreExecutedActions`` stores that instead (its docstring says
 why it matters).
 """
 

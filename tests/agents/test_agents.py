@@ -138,6 +138,34 @@ def test_evaluate_cli_prints_the_issue_keys(smoke_run, capsys):
     assert result["buckings"] == 0
 
 
+def test_evaluate_json_has_the_records_of_the_summary(smoke_run, capsys):
+    out, _ = smoke_run
+    argv = ["--model", str(out), "--episodes", "2", "--seed", "5", "--json", "--workers", "1", "--no-progress"]
+    assert evaluate.main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    records = result["records"]
+    assert [r["seed"] for r in records] == [5, 6]
+    assert {"seed", "outcome", "time_s", "interventions"} <= set(records[0])
+    assert result["successes"] == sum(r["outcome"] == "delivered" for r in records)
+
+
+def test_record_plays_a_run_directory(smoke_run, tmp_path, capsys):
+    """``crane-gym record --policy model:RUN_DIR`` plays the agent with its wrapper and
+    normalization (the run is a residual agent: a bare PPO on the plain env would not fit)."""
+    from crane_gym.cli import main
+
+    out, _ = smoke_run
+    gif = tmp_path / "agent.gif"
+    assert main(["record", "--policy", f"model:{out}", "--out", str(gif), "--steps", "3", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert gif.stat().st_size > 0 and result["steps"] == 3 and result["outcome"] == "time_limit"
+    assert main(["record", "--policy", f"model:{out / 'model.zip'}", "--out", str(gif), "--steps", "2"]) == 0
+    capsys.readouterr()
+    argv = ["record", "--policy", f"model:{out}", "--env", "MobileBoomCraneDoublePendulum-v0", "--out", str(gif)]
+    assert main(argv) == 2
+    assert "trained on the single pendulum" in capsys.readouterr().err
+
+
 def test_evaluation_is_deterministic_and_worker_independent(smoke_run):
     out, _ = smoke_run
     one = evaluate.evaluate(f"model:{out}", None, 2, 9, workers=1, progress=False)

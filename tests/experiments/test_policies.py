@@ -1,0 +1,43 @@
+"""The policy registry: names, models, and the errors for bad specs."""
+
+import numpy as np
+import pytest
+
+from crane_gym.errors import UserError
+from crane_gym.experiments.policies import NAMES, check_policy, make, model_path
+
+
+def test_every_named_policy_plays_one_step():
+    for name in NAMES:
+        env, policy = make(name, "double" if name == "zv" else None, seed=1)
+        try:
+            obs, _ = env.reset(seed=1)
+            action = np.asarray(policy(obs))
+            assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
+            assert env.unwrapped.params.pendulum == ("double" if name == "zv" else "single")
+        finally:
+            env.close()
+
+
+def test_shielded_env_when_asked():
+    env, _ = make("random", shield_n=50.0)
+    try:
+        assert type(env).__name__ == "StabilityShield"
+    finally:
+        env.close()
+
+
+def test_bad_specs_name_the_field(tmp_path):
+    with pytest.raises(UserError, match="--policy: expected one of random, aggressive"):
+        check_policy("greedy")
+    with pytest.raises(UserError, match=r"no model\.zip"):
+        check_policy(f"model:{tmp_path}")
+    (tmp_path / "model.zip").write_bytes(b"not a zip")
+    with pytest.raises(UserError, match=r"no config\.yaml"):
+        model_path(tmp_path)
+    assert model_path(tmp_path / "model.zip") == tmp_path / "model.zip"  # a bare zip
+    with pytest.raises(UserError, match="not a stable-baselines3 PPO model"):
+        make(f"model:{tmp_path / 'model.zip'}")
+    with pytest.raises(UserError, match=r"expected a run directory or a model \.zip"):
+        check_policy("model:results/nowhere")
+    assert check_policy("zv-half") == "zv-half"

@@ -1,0 +1,87 @@
+"""The one episode loop, record, runner and summary (crane_gym.experiments.rollout)."""
+
+import gymnasium
+import numpy as np
+import pytest
+
+import crane_gym  # noqa: F401
+from crane_gym.experiments.rollout import (
+    OUTCOMES,
+    Episode,
+    by_model_and_seed,
+    paired_times,
+    play,
+    run_parallel,
+    summarize,
+)
+
+
+def ep(seed, outcome, time_s=10.0, model=0, margin=5.0, interventions=0, steps=240):
+    return Episode(seed, outcome, steps, time_s, 1.0, margin, 1.0, interventions, 0, model)
+
+
+def test_record_round_trips_through_json_keys():
+    e = ep(3, "delivered", 12.3456789, model=2)
+    d = e.as_dict()
+    assert d["return"] == 1.0 and "return_" not in d and d["outcome"] == "delivered"
+    assert Episode.from_dict(d) == e
+    assert e.as_dict(4)["time_s"] == 12.3457
+    with pytest.raises(ValueError, match="outcome"):
+        ep(0, "time limit")  # the old spelling of record
+    assert OUTCOMES == ("delivered", "bucking", "wheel_lift", "time_limit")
+
+
+def test_summary_counts_and_rates():
+    eps = [
+        ep(0, "delivered", 10.0, margin=4.0),
+        ep(1, "delivered", 14.0, margin=8.0),
+        ep(2, "bucking", 3.0, margin=-1.0, steps=72),
+        ep(3, "time_limit", 30.0, interventions=60, steps=720),
+    ]
+    s = summarize(eps)
+    assert list(s)[:4] == ["episodes", "successes", "buckings", "mean_time_s"]
+    assert (s["episodes"], s["successes"], s["buckings"], s["time_limits"]) == (4, 2, 1, 1)
+    assert s["mean_time_s"] == 12.0 and s["median_time_s"] == 12.0
+    assert s["success_rate"] == 0.5 and s["bucking_rate"] == 0.25
+    assert s["min_margin_deg"]["min"] == -1.0 and s["min_margin_deg"]["median"] == 4.5
+    assert s["interventions_per_step"] == pytest.approx(60 / (240 * 2 + 72 + 720))
+    empty = summarize([])
+    assert empty["episodes"] == 0 and empty["mean_time_s"] is None and list(empty) == list(s)
+
+
+def test_paired_times_match_by_key():
+    off = [ep(0, "delivered", 10.0), ep(1, "delivered", 12.0), ep(2, "bucking"), ep(0, "delivered", 20.0, model=1)]
+    on = [ep(0, "delivered", 11.0), ep(1, "time_limit"), ep(2, "delivered", 9.0), ep(0, "delivered", 23.0, model=1)]
+    assert paired_times(off[:3], on[:3]) == {"episodes": 1, "first_mean_time_s": 10.0, "second_mean_time_s": 11.0}
+    both = paired_times(off, on, by_model_and_seed)
+    assert both["episodes"] == 2 and both["first_mean_time_s"] == 15.0 and both["second_mean_time_s"] == 17.0
+    assert paired_times(off[2:3], on)["first_mean_time_s"] is None
+
+
+def _square(x: int) -> int:
+    return x * x
+
+
+def test_run_parallel_keeps_order_and_stops():
+    jobs = list(range(7))
+    assert (
+        run_parallel(_square, jobs, 1, "t", False)
+        == run_parallel(_square, jobs, 2, "t", False)
+        == [x * x for x in jobs]
+    )
+    assert run_parallel(_square, jobs, 2, "t", False, stop=lambda r: r >= 9) == [0, 1, 4, 9]
+    with pytest.raises(ValueError, match="--workers"):
+        run_parallel(_square, jobs, 0, "t", False)
+
+
+def test_play_counts_steps_and_ends_at_max_steps():
+    env = gymnasium.make("MobileBoomCrane-v0")
+    env.action_space.seed(0)
+    try:
+        e = play(env, lambda obs: np.zeros(4, np.float32), seed=4, max_steps=5)
+        again = play(env, lambda obs: np.zeros(4, np.float32), seed=4, max_steps=5)
+    finally:
+        env.close()
+    assert e == again  # same seed, same episode
+    assert e.outcome == "time_limit" and e.steps == 5 and e.time_s == pytest.approx(5 / 24)
+    assert e.seed == 4 and e.interventions == 0 and 0.5 <= e.payload_mass <= 2.5
