@@ -10,6 +10,7 @@ from typing import Any
 from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
+from crane_gym.params import PENDULUMS
 from crane_gym.tasks import RewardWeights
 
 RESIDUALS = ("none", *BASELINES)
@@ -84,7 +85,7 @@ class TrainConfig:
     ppo: PPOConfig = field(default_factory=PPOConfig)
 
     def __post_init__(self) -> None:
-        as_choice(self.pendulum, "pendulum", ("single", "double"))
+        as_choice(self.pendulum, "pendulum", PENDULUMS)
         if not isinstance(self.shield, bool):
             raise ConfigError("shield", f"expected true or false, got {self.shield!r}")
         if not isinstance(self.normalize, bool):

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from crane_gym.errors import UserError
-from crane_gym.params import CraneParams
+from crane_gym.params import PENDULUMS, CraneParams
 from crane_gym.sim import Command
 from crane_gym.stability import StabilityModel, Straight, max_payload
 
@@ -44,7 +44,7 @@ def _bench_margin(model: StabilityModel, states: int, repeat: int) -> dict[str, 
 def bench_stability(states: int, repeat: int) -> dict[str, Any]:
     """Margin cost: one state in plain floats, one state through numpy, a batch."""
     out: dict[str, Any] = {"states": states}
-    for pendulum in ("single", "double"):
+    for pendulum in PENDULUMS:
         out[pendulum] = _bench_margin(StabilityModel(CraneParams(pendulum=pendulum)), states, repeat)
     model = StabilityModel(CraneParams())
     betas = np.radians(np.arange(0.0, 360.0, 1.0))
@@ -94,7 +94,7 @@ def bench_sim(steps: int, repeat: int) -> dict[str, Any]:
     from crane_gym.sim import CraneSim
 
     out: dict[str, Any] = {"frame_skip": FRAME_SKIP}
-    for pendulum in ("single", "double"):
+    for pendulum in PENDULUMS:
         with CraneSim(CraneParams(pendulum=pendulum)) as sim:
             out["physics_rate_hz"] = 1.0 / sim.config.dt
             out[pendulum] = _bench_one_sim(sim, Command(0.3, 0.05, 0.2, 0.05), steps, repeat)
