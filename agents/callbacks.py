@@ -33,9 +33,10 @@ class SafetyStats(BaseCallback):
     """Accumulates per-env episode statistics from ``infos`` (works through VecNormalize:
     the returns are the env's own rewards)."""
 
-    def __init__(self, csv_path: Path) -> None:
+    def __init__(self, csv_path: Path, append: bool = False) -> None:
         super().__init__()
         self.csv_path = Path(csv_path)
+        self.append = append  #: a resumed run adds to the file it has
         self._file = None
         self._writer = None
         self._recent: list[dict] = []
@@ -44,9 +45,11 @@ class SafetyStats(BaseCallback):
         n = self.training_env.num_envs
         self._ret, self._len, self._cost = np.zeros(n), np.zeros(n, int), np.zeros(n)
         self._inter, self._low = np.zeros(n, int), np.full(n, np.inf)
-        self._file = self.csv_path.open("w", newline="")
+        resuming = self.append and self.csv_path.is_file()
+        self._file = self.csv_path.open("a" if resuming else "w", newline="")
         self._writer = csv.writer(self._file)
-        self._writer.writerow(COLUMNS)
+        if not resuming:
+            self._writer.writerow(COLUMNS)
 
     def _on_step(self) -> bool:
         rewards = self.training_env.get_original_reward() if hasattr(self.training_env, "get_original_reward") else None

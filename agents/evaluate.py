@@ -45,6 +45,7 @@ from crane_gym.experiments.rollout import (
     run_parallel,
     summarize,
 )
+from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
@@ -332,8 +333,8 @@ def write_grid(cfg: GridConfig, data: dict[str, Any], out_dir: Path) -> list[Pat
     from agents import plots
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "evaluation.json").write_text(json.dumps(data, indent=1) + "\n")
-    (out_dir / "evaluation.md").write_text(table(data))
+    write_text(out_dir / "evaluation.json", json.dumps(data, indent=1) + "\n")
+    write_text(out_dir / "evaluation.md", table(data))
     figures = out_dir / "figures"
     figures.mkdir(exist_ok=True)
     written = [out_dir / "evaluation.json", out_dir / "evaluation.md"]

@@ -11,6 +11,8 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from crane_gym.fileio import atomic
+
 
 def outcome_bars(data: dict[str, Any], path: Path) -> Path:
     """Success and bucking rate per policy, shield off and on (whiskers: min-max over training seeds)."""
@@ -37,7 +39,8 @@ def outcome_bars(data: dict[str, Any], path: Path) -> Path:
     axes[0].legend(fontsize=8)
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    fig.savefig(path, dpi=120)
+    with atomic(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     return path
 
 
@@ -59,7 +62,8 @@ def margin_histograms(data: dict[str, Any], path: Path) -> Path:
     axes[0][0].legend(fontsize=7)
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.savefig(path, dpi=120)
+    with atomic(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     return path
 
 
@@ -99,5 +103,6 @@ def learning_curves(runs: dict[str, list[Path]], path: Path, command: str, windo
     axes[0].legend(fontsize=8)
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.savefig(path, dpi=120)
+    with atomic(path) as tmp:
+        fig.savefig(tmp, dpi=120)
     return path

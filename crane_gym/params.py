@@ -95,6 +95,13 @@ class CraneParams:
             raise ConfigError("l1", f"hook segment must satisfy 0 < l1 < l = {self.l} m, got {self.l1} m")
         if not 0.0 < self.gamma_max < math.pi / 2:
             raise ConfigError("gamma_max", f"must lie in (0, pi/2) rad, got {self.gamma_max}")
+        sag = (self.m_c + self.m_b + self.m1) * self.g / (4.0 * self.stiff)
+        if sag >= self.r:
+            raise ConfigError(
+                "stiff",
+                f"the crane's weight would press the tyre springs {sag:.3g} m, more than the wheel radius r = {self.r} m "
+                "(masses too large or springs too soft for this crane)",
+            )
 
     @property
     def l2(self) -> float:

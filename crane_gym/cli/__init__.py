@@ -1,7 +1,8 @@
 """crane-gym command line: parse, call the library, print.
 
 One module per group of subcommands, each holding its parsers and their handlers
-together (``stability``, ``validation``, ``shield``, ``record``, ``fast``, ``bench``);
+together (``stability``, ``validation``, ``shield``, ``record``, ``fast``, ``bench``,
+``soak``);
 each registers itself with :func:`build_parser`. Degrees at the command line, radians
 inside (except ``--steer`` [rad] and ``--rate`` [rad/s], as named). Bad input
 (:class:`~crane_gym.errors.UserError`, config errors included) exits with code 2 and one
@@ -15,11 +16,11 @@ import shlex
 import sys
 from collections.abc import Sequence
 
-from crane_gym.cli import bench, fast, record, shield, stability, validation
+from crane_gym.cli import bench, fast, record, shield, soak, stability, validation
 from crane_gym.cli.common import Parser
 from crane_gym.errors import UserError
 
-GROUPS = (stability, validation, shield, record, fast, bench)
+GROUPS = (stability, validation, shield, record, fast, bench, soak)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -14,7 +14,7 @@ DEFAULT_STATES = {"stability": 10_000, "sim": 2_400, "env": 2_400, "fast": 48}
 def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym.experiments import bench
 
-    states = args.states or DEFAULT_STATES[args.target]
+    states = DEFAULT_STATES[args.target] if args.states is None else args.states
     if args.shield and args.target != "env":
         raise UserError("--shield: only with 'bench env'")
     if args.target != "fast" and (args.num_envs is not None or args.ppo_steps):

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from crane_gym.cli.common import at_least, emit
+from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
 
@@ -49,7 +50,7 @@ def cmd_shield_calibrate(args: argparse.Namespace) -> None:
     )
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out).write_text(json.dumps(result, indent=1) + "\n")
+        write_text(args.out, json.dumps(result, indent=1) + "\n")
     lines = [
         f"{t['threshold_n']:g} N: first bucking in episode {t['episodes']} of {t['of']}"
         if t["bucked"]

@@ -87,6 +87,12 @@ def parse_case(text: str) -> tuple[str, dict[str, float]]:
 def cmd_chart(args: argparse.Namespace) -> None:
     from crane_gym.experiments.charts import write_chart
 
+    for a in args.alpha:
+        angle(a, "--alpha", 0.0, 90.0)
+    if args.beta is not None:
+        angle(args.beta, "--beta")
+    if not (math.isfinite(args.max_kg) and args.max_kg > 0.0):
+        raise UserError(f"--max-kg: must be a positive number of kg, got {args.max_kg}")
     curves = []
     for case in args.case:
         name, values = parse_case(case)

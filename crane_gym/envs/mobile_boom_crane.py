@@ -191,7 +191,7 @@ class MobileBoomCraneEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        options = check_options(options)
+        options = check_options(options, scalar=True)
         rng = self.np_random
         mass, alpha, beta, heading = self.start.sample(rng, self.model, options)
         state = self._state = self.sim.reset(alpha, beta, payload_mass=mass, psi=heading)

@@ -32,6 +32,7 @@ from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit
 from crane_gym.experiments.policies import NAMES
 from crane_gym.experiments.rollout import run_parallel
+from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
 #: Policies the agreement can play: the named ones of the registry (not models: a model's
@@ -323,8 +324,8 @@ def agree_all(cfg: AgreeConfig, out_dir: Path, command: str, workers: int = 2, p
                 ]
     out_dir.mkdir(parents=True, exist_ok=True)
     data = {"command": command, "commit": git_commit(), "dt": dt, "cells": results}
-    (out_dir / "agreement.json").write_text(json.dumps(data, indent=1) + "\n")
-    (out_dir / "agreement.md").write_text(table(data) + "\n")
+    write_text(out_dir / "agreement.json", json.dumps(data, indent=1) + "\n")
+    write_text(out_dir / "agreement.md", table(data) + "\n")
     from crane_gym.plotting import plot_agreement_bucking, plot_agreement_overlays
 
     plot_agreement_overlays(series, dt, out_dir / "overlays.png", command)

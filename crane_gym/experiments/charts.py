@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from crane_gym.fileio import atomic, write_text
 from crane_gym.params import CraneParams
 from crane_gym.plotting import plot_load_chart
 from crane_gym.stability.load_chart import ChartSpec, Curve, compute_curve
@@ -20,7 +21,8 @@ def _write_csv(spec: ChartSpec, curves: Sequence[Curve], path: Path) -> None:
     header = ",".join([angle] + [f'"{c.spec.label} [kg]"' for c in curves])
     table = np.column_stack([curves[0].angle_deg] + [c.result.max_payload_kg for c in curves])
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.6g")
+    with atomic(path) as tmp:
+        np.savetxt(tmp, table, delimiter=",", header=header, comments="", fmt="%.6g")
 
 
 def write_chart(params: CraneParams, spec: ChartSpec, out: Path, footer: str) -> Path:
@@ -60,5 +62,5 @@ def write_all_charts(params: CraneParams, specs: Sequence[ChartSpec], out_dir: P
                 "",
             ]
     path = out_dir / "summary.md"
-    path.write_text("\n".join(lines))
+    write_text(path, "\n".join(lines))
     return [*written, path]

@@ -11,6 +11,7 @@ import numpy as np
 from crane_gym.errors import UserError
 from crane_gym.experiments.policies import make
 from crane_gym.experiments.rollout import play
+from crane_gym.fileio import atomic
 
 
 def record(
@@ -52,7 +53,8 @@ def write_frames(frames: list[np.ndarray], out: Path, fps: int) -> None:
         from PIL import Image
 
         images = [Image.fromarray(f) for f in frames]
-        images[0].save(out, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+        with atomic(out) as tmp:
+            images[0].save(tmp, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
         return
     from matplotlib.animation import FFMpegWriter
     from matplotlib.figure import Figure

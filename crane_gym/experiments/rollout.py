@@ -12,9 +12,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Iterable, Sequence
+from collections.abc import Callable, Hashable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, fields
-from multiprocessing import Pool
+from multiprocessing import get_context
 from typing import Any, Literal, TypeVar, get_args
 
 import numpy as np
@@ -122,26 +124,41 @@ def run_parallel(
     """``fn(job)`` for each of ``jobs``, in order, on ``workers`` processes (1: in this
     process; ``fn`` must then still be a module-level function to run in a pool), with a
     tqdm bar. With ``stop``, the batch ends at the first result for which it is true and
-    returns the results so far (that one included)."""
+    returns the results so far (that one included). A worker process that dies (killed,
+    out of memory) raises :class:`WorkerDied` naming the job; nothing partial is returned."""
     from tqdm import tqdm
 
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise UserError(f"--workers: expected at least 1, got {workers!r}")
     out: list[R] = []
     with tqdm(total=len(jobs), desc=desc, unit=unit, disable=not progress, leave=False) as bar:
-        pool = Pool(workers) if workers > 1 and len(jobs) > 1 else None
-        try:
-            results: Iterable[R] = pool.imap(fn, jobs) if pool else map(fn, jobs)
-            for result in results:
-                out.append(result)
+        if workers == 1 or len(jobs) <= 1:
+            for job in jobs:
+                out.append(fn(job))
                 bar.update()
-                if stop is not None and stop(result):
+                if stop is not None and stop(out[-1]):
+                    break
+            return out
+        pool = ProcessPoolExecutor(workers, mp_context=get_context("fork"))
+        try:
+            futures = [pool.submit(fn, job) for job in jobs]
+            for k, future in enumerate(futures):
+                try:
+                    out.append(future.result())
+                except BrokenProcessPool:
+                    raise WorkerDied(
+                        f"{desc}: a worker process died running job {k} of {len(jobs)}: {jobs[k]!r}"
+                    ) from None
+                bar.update()
+                if stop is not None and stop(out[-1]):
                     break
         finally:
-            if pool:
-                pool.terminate()
-                pool.join()
+            pool.shutdown(wait=True, cancel_futures=True)
     return out
+
+
+class WorkerDied(RuntimeError):
+    """A process of :func:`run_parallel`'s pool died; the message names the job."""
 
 
 def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:

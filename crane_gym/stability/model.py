@@ -23,6 +23,10 @@ from crane_gym.stability.geometry import (
 from crane_gym.stability.margin import MarginResult, axis_angles, axis_terms, reduce_angles, tip_over_axes
 from crane_gym.stability.wrench import net_wrench
 
+#: Largest payload [kg] the model accepts: far beyond any crane of these parameters
+#: (its floats stay finite, so no silent NaN).
+MAX_PAYLOAD_KG = 1e6
+
 
 class StabilityModel:
     """Force-angle margin of a crane's state (model doc, sections 2-3).
@@ -105,6 +109,8 @@ class StabilityModel:
                 raise UserError(f"{k}: must be finite")
         if np.any(arrays["m_p"] < 0.0):
             raise UserError("m_p: payload mass must not be negative")
+        if np.any(arrays["m_p"] > MAX_PAYLOAD_KG):
+            raise UserError(f"m_p: payload mass above {MAX_PAYLOAD_KG:g} kg (no crane of this model carries it)")
         a = arrays
         config = self.configuration(a["alpha"], a["beta"], a["phi"], a["theta"], a["phi2"], a["theta2"])
         return self.evaluate(config, a["m_p"], accelerations)
@@ -121,7 +127,7 @@ class StabilityModel:
         accelerations: Sequence[Vec3] | None = None,
     ) -> float:
         """theta* [rad] for one state in plain floats (the same formulas as ``margin``)."""
-        if not (m_p >= 0.0 and math.isfinite(alpha + beta + phi + theta + phi2 + theta2)):
+        if not (0.0 <= m_p <= MAX_PAYLOAD_KG and math.isfinite(alpha + beta + phi + theta + phi2 + theta2)):
             raise UserError(f"non-finite angle or invalid payload mass m_p = {m_p}")
         config = configuration(self.params, alpha, beta, phi, theta, phi2, theta2, math)
         masses = body_masses(self.params, m_p)

@@ -192,6 +192,13 @@ def worst_case(model: StabilityModel, alpha: Any, beta: Any, motion: Motion) -> 
         if not np.all(np.isfinite(v)):
             raise UserError(f"{name}: must be finite")
     phi, theta, accelerations = _swing_and_accelerations(model, alpha, beta, motion)
+    swing = float(np.max(np.hypot(phi, theta)))
+    if not swing < math.pi / 2:
+        field = {Straight: "accel", Circular: "speed"}.get(type(motion), "rate")
+        raise UserError(
+            f"{field}: the worst-case swing of this motion, {swing:.3g} rad, reaches the horizontal; "
+            "the pseudo-dynamic worst case holds below pi/2 rad"
+        )
     config = model.configuration(alpha, beta, phi, theta)
     accs = None if accelerations is None else accelerations(config.positions)
     return Loading(phi, theta, config, accs)

@@ -65,10 +65,25 @@ def static_reserve(model: StabilityModel, alpha: float, beta: float, mass: float
     return float(min(model.holding_loads(model.configuration(alpha, beta, xp=math), mass)))
 
 
-def check_options(options: dict[str, Any] | None) -> dict[str, Any]:
-    """A copy of ``options``; ValueError naming an unknown key."""
+def check_options(options: dict[str, Any] | None, scalar: bool = False) -> dict[str, Any]:
+    """A copy of ``options``; a UserError naming an unknown key. With ``scalar`` (one
+    env), each value must also be one finite number (``target``: two), converted to
+    floats."""
+    if options is not None and not isinstance(options, dict):
+        raise UserError(f"options: expected a mapping, got {type(options).__name__}")
     options = dict(options or {})
     unknown = set(options) - set(RESET_OPTIONS)
     if unknown:
         raise UserError(f"options: unknown key {sorted(unknown)[0]!r} (allowed: {', '.join(RESET_OPTIONS)})")
+    if scalar:
+        for key, value in options.items():
+            size = 2 if key == "target" else 1
+            try:
+                values = np.asarray(value, dtype=float).reshape(-1)
+            except (TypeError, ValueError):
+                values = np.array([])
+            if isinstance(value, (bool, str)) or values.size != size or not np.all(np.isfinite(values)):
+                what = "two finite numbers (x, y) [m]" if key == "target" else "one finite number"
+                raise UserError(f"options[{key!r}]: expected {what}, got {value!r}")
+            options[key] = (float(values[0]), float(values[1])) if key == "target" else float(values[0])
     return options

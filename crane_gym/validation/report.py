@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, load_mapping, reject_unknown
+from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS, CraneParams
 from crane_gym.plotting import plot_load_chart
 from crane_gym.stability.load_chart import KINDS, ChartSpec, CurveSpec, compute_curve
@@ -140,7 +141,7 @@ def write_validation(
                     f"| {chart.name} | {label} | {_angle(chart, o):g} | {o.predicted_kg:.2f} | {o.simulated_kg:.2f} | {ratio:.2f} |"
                 )
                 everything.append({"chart": chart.name, "curve": label, **as_json([o])["cases"][0]})
-    (out_dir / "validation.json").write_text(json.dumps({"command": command, "cases": everything}, indent=1) + "\n")
+    write_text(out_dir / "validation.json", json.dumps({"command": command, "cases": everything}, indent=1) + "\n")
     header = [
         "# Validation summary",
         "",
@@ -150,7 +151,7 @@ def write_validation(
         "| chart | curve | angle [deg] | predicted | simulated | ratio |",
         "|---|---|---|---|---|---|",
     ]
-    (out_dir / "summary.md").write_text("\n".join(header + rows) + "\n")
+    write_text(out_dir / "summary.md", "\n".join(header + rows) + "\n")
     return [*written, out_dir / "validation.json", out_dir / "summary.md"]
 
 

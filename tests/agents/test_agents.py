@@ -217,3 +217,51 @@ def test_gif_seeds_prefer_episodes_that_bucked_without_the_shield():
     assert evaluate.gif_seeds(evaluate.GridConfig(agents={"ppo": ("a",)}), cells) == []
     with pytest.raises(ConfigError, match="gif_policy"):
         evaluate.GridConfig(agents={"ppo": ("a",)}, baselines=("zv",), gif_policy="bang-coast-bang")
+
+
+def test_an_interrupted_run_is_loadable_and_resumes(tmp_path):
+    """SIGTERM mid-training leaves a model that plays; --resume trains it on to the budget."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text(
+        yaml.safe_dump(
+            {
+                **yaml.safe_load(Path("configs/train/ppo_residual.yaml").read_text()),
+                "total_timesteps": 200_000,
+                "n_envs": 1,
+                "eval_freq": 0,
+                "checkpoint_freq": 0,
+                "ppo": {"n_steps": 256, "batch_size": 64, "n_epochs": 1},
+            }
+        )
+    )
+    run = tmp_path / "run"
+    argv = [sys.executable, "-m", "agents.train", "--config", str(cfg), "--out", str(run), "--no-progress"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (run / "episodes.csv").is_file():
+        time.sleep(0.5)
+    time.sleep(3.0)  # into the learning loop
+    os.kill(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "--resume" in err.strip().splitlines()[-1] and "Traceback" not in err
+    stopped = json.loads((run / "interrupted.json").read_text())
+    assert stopped["signal"] == "SIGTERM" and 0 < stopped["timesteps"] < 200_000
+    episodes = evaluate.evaluate(f"model:{run}", None, 1, 3, workers=1, progress=False)
+    assert len(episodes) == 1  # the saved model plays
+    target = stopped["timesteps"] + 512
+    done = subprocess.run(
+        [sys.executable, "-m", "agents.train", "--resume", str(run), "--timesteps", str(target), "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["timesteps"] >= target and not (run / "interrupted.json").exists()
+    assert len((run / "command.txt").read_text().splitlines()) == 2

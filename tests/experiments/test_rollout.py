@@ -85,3 +85,31 @@ def test_play_counts_steps_and_ends_at_max_steps():
     assert e == again  # same seed, same episode
     assert e.outcome == "time_limit" and e.steps == 5 and e.time_s == pytest.approx(5 / 24)
     assert e.seed == 4 and e.interventions == 0 and 0.5 <= e.payload_mass <= 2.5
+
+
+def _dies_on_three(x: int) -> int:
+    if x == 3:
+        import os
+
+        os._exit(1)  # as a worker killed by the OOM killer would
+    return x
+
+
+def test_a_dead_worker_names_its_job():
+    from crane_gym.experiments.rollout import WorkerDied
+
+    with pytest.raises(WorkerDied, match=r"a worker process died running job 3 of 6: 3"):
+        run_parallel(_dies_on_three, list(range(6)), 2, "test batch", False)
+
+
+def test_a_dead_worker_leaves_no_results_file(tmp_path, monkeypatch):
+    """shield-eval-all writes its files only once every episode is in, each atomically."""
+    from crane_gym.experiments import shield
+    from crane_gym.experiments.rollout import WorkerDied
+
+    monkeypatch.setattr(shield, "run_episode", _dies_on_three)
+    monkeypatch.setattr(shield, "Job", lambda *args: args[-1])  # the job is its seed
+    cfg = shield.EvalConfig(policies=("random",), pendulums=("single",), episodes=6, seed=0)
+    with pytest.raises(WorkerDied):
+        shield.evaluate_all(cfg, tmp_path, "test", workers=2, progress=False)
+    assert list(tmp_path.iterdir()) == []
