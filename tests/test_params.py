@@ -108,3 +108,12 @@ def test_one_loader_for_every_config(tmp_path):
         configio.load(Cfg, path)
     path.write_text("l: 1.2\n")
     assert configio.load(CraneParams, path) == CraneParams(l=1.2)  # through CraneParams.from_dict
+
+
+def test_yaml_reads_scientific_notation_and_rejects_a_crushed_crane(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("stiff: 2.5e5\ndamp: 1E3\n")
+    assert CraneParams.from_yaml(path) == CraneParams()
+    path.write_text("m_c: 1e9\n")  # YAML 1.1 would read a string here
+    with pytest.raises(ConfigError, match=r"^stiff: the crane's weight would press the tyre springs"):
+        CraneParams.from_yaml(path)

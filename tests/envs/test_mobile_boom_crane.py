@@ -222,3 +222,20 @@ def test_bench_env_prints_figures(capsys):
     assert data["MobileBoomCrane-v0"]["env_steps_per_s"] > 0
     assert data["MobileBoomCrane-v0"]["shielded_env_steps_per_s"] > 0
     assert main(["bench", "sim", "--shield"]) == 2
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{"payload_mass": []}, {"payload_mass": "1"}, {"alpha": [0.1, 0.2]}, {"target": 3.0}, {"heading": True}],
+)
+def test_reset_options_must_be_numbers(options):
+    import gymnasium
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    try:
+        with pytest.raises(ValueError, match=r"options\['"):
+            env.reset(seed=0, options=options)
+        obs, _ = env.reset(seed=0, options={"payload_mass": np.float64(1.0), "target": np.array([3.0, 1.0])})
+        assert np.all(np.isfinite(obs))
+    finally:
+        env.close()
