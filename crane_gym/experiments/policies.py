@@ -79,8 +79,13 @@ def load_agent(path: str) -> Agent:
         return Agent(_load_zip(where), None, None)
     stats = None
     if (where / "vecnormalize.pkl").is_file():
-        with (where / "vecnormalize.pkl").open("rb") as f:
-            stats = pickle.load(f)  # a VecNormalize without its venv: normalize_obs only
+        try:
+            with (where / "vecnormalize.pkl").open("rb") as f:
+                stats = pickle.load(f)  # a VecNormalize without its venv: normalize_obs only
+        except Exception as exc:  # a truncated or foreign pickle: name the file
+            raise UserError(f"--policy: {where / 'vecnormalize.pkl'} is not readable ({type(exc).__name__})") from exc
+        if not hasattr(stats, "normalize_obs"):
+            raise UserError(f"--policy: {where / 'vecnormalize.pkl'} holds no VecNormalize statistics")
     return Agent(_load_zip(where / "model.zip"), stats, load_train_config(where / "config.yaml"))
 
 

@@ -41,3 +41,18 @@ def test_bad_specs_name_the_field(tmp_path):
     with pytest.raises(UserError, match=r"expected a run directory or a model \.zip"):
         check_policy("model:results/nowhere")
     assert check_policy("zv-half") == "zv-half"
+
+
+def test_a_corrupted_run_directory_is_one_clear_error(tmp_path):
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree("results/models/ppo_residual/seed0", run, ignore=shutil.ignore_patterns("tb", "checkpoints"))
+    (run / "vecnormalize.pkl").write_bytes(b"\x80\x04truncated")
+    with pytest.raises(UserError, match=r"vecnormalize\.pkl is not readable"):
+        make(f"model:{run}")
+    shutil.copy("results/models/ppo_residual/seed0/vecnormalize.pkl", run)
+    zipped = (run / "model.zip").read_bytes()
+    (run / "model.zip").write_bytes(zipped[: len(zipped) // 2])
+    with pytest.raises(UserError, match="not a stable-baselines3 PPO model"):
+        make(f"model:{run}")
