@@ -96,6 +96,11 @@ STATIC = Static()
 MOTIONS: tuple[str, ...] = ("static", "straight", "circular", "slew", "luff")
 
 
+#: Largest magnitudes a motion accepts (SI units): far beyond any crane's, small enough
+#: that the worst-case formulas stay finite.
+MAGNITUDE_MAX = {"accel": 100.0, "speed": 100.0, "steer": math.pi / 2, "rate": 100.0}
+
+
 def make_motion(
     name: str,
     accel: float | None = None,
@@ -116,6 +121,9 @@ def make_motion(
         elif key not in needs[name] + optional.get(name, ()):
             raise ConfigError(key, f"not used by motion {name!r}")
     values = {k: as_float(v, k) for k, v in given.items() if v is not None}
+    for key, value in values.items():
+        if abs(value) > MAGNITUDE_MAX[key]:
+            raise ConfigError(key, f"|{value:g}| exceeds {MAGNITUDE_MAX[key]:g}, beyond any crane manoeuvre")
     if name == "static":
         return STATIC
     if name == "straight":

@@ -221,6 +221,8 @@ BAD_ARGS = [
     ["margin", "--alpha", "nan", "--beta", "90", "--payload", "1"],
     ["max-payload", "--alpha", "0", "--beta", "0", "--motion", "straight", "--accel", "1e300"],
     ["max-payload", "--alpha", "0", "--motion", "slew", "--rate", "1e300", "--worst-beta"],
+    ["max-payload", "--alpha", "0", "--beta", "0", "--motion", "circular", "--speed", "1e300"],
+    ["max-payload", "--alpha", "0", "--beta", "0", "--motion", "luff", "--rate", "1e200"],
     ["chart", "--alpha", "200", "--case", "static", "--out", "/tmp/never.png"],
     ["chart", "--case", "straight:accel=x", "--out", "/tmp/never.png"],
     ["charts", "--config", "/nonexistent.yaml"],
@@ -248,6 +250,9 @@ BAD_ARGS = [
 
 @pytest.mark.parametrize("argv", BAD_ARGS, ids=[" ".join(a[:2]) + f" #{k}" for k, a in enumerate(BAD_ARGS)])
 def test_every_subcommand_rejects_bad_input_in_one_line(argv, capsys):
+    import warnings
+
+    warnings.simplefilter("error")  # a RuntimeWarning on the way would be a second line
     try:
         code = main(argv)
     except SystemExit as exc:
