@@ -9,9 +9,10 @@ from hypothesis import settings
 from crane_gym import CraneParams
 from crane_gym.stability import StabilityModel
 
-settings.register_profile("ci", derandomize=True, database=None)
-if os.environ.get("CI"):
-    settings.load_profile("ci")
+settings.register_profile("default", max_examples=50)
+settings.register_profile("ci", max_examples=50, derandomize=True, database=None)
+settings.register_profile("long", max_examples=1000)
+settings.load_profile("ci" if os.environ.get("CI") else "default")
 
 
 @pytest.fixture

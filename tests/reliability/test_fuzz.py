@@ -1,6 +1,8 @@
 """Fuzzing with hypothesis: bad input gets a clear error (a ``ValueError``, the library's
 :class:`~crane_gym.errors.UserError` and ``ConfigError`` among them) or a finite result,
-never another exception, a silent NaN or a crash inside PyBullet."""
+never another exception, a silent NaN or a crash inside PyBullet. Examples per test: 50
+(the default run and CI, derandomized there), 1000 with ``--hypothesis-profile=long``
+(results/reliability/README.md)."""
 
 import json
 import math
@@ -18,7 +20,7 @@ from crane_gym import configio
 from crane_gym.cli import main
 from crane_gym.errors import UserError
 
-FAST = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+FAST = settings(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 #: Floats as a careless caller passes them: ordinary, huge, tiny, infinite, NaN.
 wild = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True, width=64),
@@ -112,7 +114,7 @@ KWARGS = [
 ]
 
 
-@settings(max_examples=60, deadline=None)
+@settings(deadline=None)
 @given(
     name=st.sampled_from(KWARGS),
     value=kwarg_values,
@@ -141,7 +143,7 @@ COMMANDS = {
 }
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
     command=st.sampled_from(sorted(COMMANDS)),
     data=st.data(),
@@ -199,7 +201,7 @@ yaml_values = st.recursive(
 )
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data(), index=st.integers(0, 6))
 def test_config_files(tmp_path, data, index):
     import dataclasses
