@@ -12,11 +12,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
+
 from crane_gym.configio import ConfigError, as_choice, as_float, load, reject_unknown
 
 Pendulum = Literal["single", "double"]
 PENDULUMS: tuple[str, ...] = ("single", "double")
 
+#: Lightest payload accepted [kg] (a milligram: far below any real one).
+MIN_PAYLOAD_KG = 1e-6
 #: Shortest cable accepted [m]. Below it the pendulum period (0.45 s) nears the
 #: control period and the swing model stops meaning anything.
 MIN_CABLE_LENGTH = 0.05
@@ -101,6 +105,22 @@ class CraneParams:
                 "stiff",
                 f"the crane's weight would press the tyre springs {sag:.3g} m, more than the wheel radius r = {self.r} m "
                 "(masses too large or springs too soft for this crane)",
+            )
+
+    def check_payload_mass(self, mass: Any, field: str = "payload_mass") -> None:
+        """A ConfigError naming ``field`` unless every ``mass`` [kg] is finite, at least
+        ``MIN_PAYLOAD_KG`` (far lighter ones turn the simulation's state to NaN) and
+        light enough that the crane with it does not press its tyre springs by the wheel
+        radius r or more ((m_c + m_b [+ m1] + m_p) g / (4 stiff) < r)."""
+        m = np.asarray(mass, dtype=float)
+        if not (np.all(np.isfinite(m)) and np.all(m >= MIN_PAYLOAD_KG)):
+            raise ConfigError(field, f"must be a number of kg of at least {MIN_PAYLOAD_KG:g}, got {mass!r}")
+        crane = self.m_c + self.m_b + (self.m1 if self.is_double else 0.0)
+        heaviest = float(m.max())
+        sag = (crane + heaviest) * self.g / (4.0 * self.stiff)
+        if sag >= self.r:
+            raise ConfigError(
+                field, f"{heaviest:g} kg would press the tyre springs {sag:.3g} m, beyond the wheel radius {self.r} m"
             )
 
     @property

@@ -142,6 +142,7 @@ class EnvArgs:
             raise UserError(f"frame_skip: expected a positive integer, got {frame_skip!r}")
         params = crane if isinstance(crane, CraneParams) else CraneParams.from_yaml(crane) if crane else CraneParams()
         mass_range = value_range(payload_mass_range, "payload_mass_range", 1e-3)
+        params.check_payload_mass(mass_range[1], "payload_mass_range")
         lim: ActionLimits = typed(ActionLimits, limits, "limits")
         luff_range = value_range(start_luff_range, "start_luff_range", lim.luff_min)
         if luff_range[1] > lim.luff_max:

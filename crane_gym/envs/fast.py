@@ -252,8 +252,7 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
         mass, alpha, beta, heading = (np.array(x) for x in zip(*starts, strict=True))
         if ((alpha < lim.luff_min) | (alpha > lim.luff_max)).any():
             raise UserError(f"alpha: outside the luff range [{lim.luff_min}, {lim.luff_max}] rad")
-        if (mass <= 0.0).any():
-            raise UserError("payload_mass: must be a positive number of kg")
+        p.check_payload_mass(mass)
         self.crane.reset(idx, alpha, beta, heading, mass)
         _, tip = boom_tip(p, alpha, beta, np)  # the payload hangs straight below the tip
         c, s = np.cos(heading), np.sin(heading)

@@ -238,10 +238,10 @@ class CraneSim:
         self.drive = Drive()
         self.t = 0.0
 
-    @staticmethod
-    def _check_mass(mass: float) -> None:
-        if isinstance(mass, bool) or not (isinstance(mass, (int, float)) and math.isfinite(mass) and mass > 0.0):
+    def _check_mass(self, mass: float) -> None:
+        if isinstance(mass, bool) or not isinstance(mass, (int, float)):
             raise UserError(f"payload_mass: must be a positive number of kg, got {mass!r}")
+        self.params.check_payload_mass(mass)
 
     # ------------------------------------------------------------------ setup
     def set_payload_mass(self, mass: float) -> None:

@@ -44,6 +44,8 @@ actions = st.one_of(
 @pytest.fixture(scope="module")
 def envs():
     made = {"pybullet": gymnasium.make("MobileBoomCrane-v0"), "fast": gymnasium.make("MobileBoomCraneFast-v0")}
+    for env in made.values():  # Gymnasium's PassiveEnvChecker breaks for good if the very first reset raises
+        env.reset(seed=0)
     yield made
     for env in made.values():
         env.close()
