@@ -71,7 +71,7 @@ def soak(
     progress: bool = True,
 ) -> dict[str, Any]:
     """The soak's figures (module docstring); ``steps`` counts env steps (a vector step
-    of the fast env is ``num_envs`` of them)."""
+    of the fast env is ``num_envs`` of them; rounded up to whole vector steps)."""
     from tqdm import tqdm
 
     for name, value, low in (("--steps", steps, 1), ("--num-envs", num_envs, 1), ("--cycles", cycles, 0)):
@@ -81,7 +81,7 @@ def soak(
     vector = hasattr(env, "num_envs")
     rng = np.random.default_rng(seed)
     start = rss_mb()
-    calls = max(1, steps // num_envs)
+    calls = -(-steps // num_envs)  # vector steps: at least ``steps`` env steps
     warm_at = max(1, int(WARMUP * calls))
     sample_every = max(1, calls // 200)
     samples: list[float] = [start]

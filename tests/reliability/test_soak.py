@@ -23,6 +23,11 @@ def test_fast_soak():
     assert r["growth_after_warmup_mb"] <= 5.0
 
 
+def test_soak_steps_round_up_to_whole_vector_steps():
+    r = soak("MobileBoomCraneFast-v0", steps=100, num_envs=64, progress=False)
+    assert r["steps"] == 128
+
+
 def test_soak_rejects_bad_arguments():
     with pytest.raises(UserError, match="--steps"):
         soak(steps=0)
