@@ -94,10 +94,12 @@ class TrainConfig:
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))
         acts = self.residual_actions
-        if isinstance(acts, str) or not isinstance(acts, (list, tuple)) or not acts or len(set(acts)) != len(acts):
+        if isinstance(acts, str) or not isinstance(acts, (list, tuple)) or not acts:
             raise ConfigError("residual_actions", f"expected a list of distinct action names, got {acts!r}")
         for k, a in enumerate(acts):
             as_choice(a, f"residual_actions[{k}]", ACTIONS)
+        if len(set(acts)) != len(acts):
+            raise ConfigError("residual_actions", f"expected a list of distinct action names, got {acts!r}")
         object.__setattr__(self, "residual_actions", tuple(acts))
         as_choice(self.residual_phase, "residual_phase", PHASES)
         reserve = as_float(self.start_reserve_n, "start_reserve_n")
