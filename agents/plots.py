@@ -11,7 +11,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
-from crane_gym.fileio import atomic
+from crane_gym.fileio import save_figure
 
 
 def outcome_bars(data: dict[str, Any], path: Path) -> Path:
@@ -39,8 +39,7 @@ def outcome_bars(data: dict[str, Any], path: Path) -> Path:
     axes[0].legend(fontsize=8)
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    with atomic(path) as tmp:
-        fig.savefig(tmp, dpi=120)
+    save_figure(fig, path, 120)
     return path
 
 
@@ -62,8 +61,7 @@ def margin_histograms(data: dict[str, Any], path: Path) -> Path:
     axes[0][0].legend(fontsize=7)
     fig.text(0.01, 0.01, data["command"], fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    with atomic(path) as tmp:
-        fig.savefig(tmp, dpi=120)
+    save_figure(fig, path, 120)
     return path
 
 
@@ -103,6 +101,5 @@ def learning_curves(runs: dict[str, list[Path]], path: Path, command: str, windo
     axes[0].legend(fontsize=8)
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    with atomic(path) as tmp:
-        fig.savefig(tmp, dpi=120)
+    save_figure(fig, path, 120)
     return path

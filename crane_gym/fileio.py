@@ -11,6 +11,7 @@ import contextlib
 import os
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 
 @contextlib.contextmanager
@@ -24,6 +25,13 @@ def atomic(path: str | Path) -> Iterator[Path]:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int) -> Path:
+    """``fig.savefig(path, dpi=dpi)`` (a matplotlib figure), atomically."""
+    with atomic(path) as tmp:
+        fig.savefig(tmp, dpi=dpi)
+    return Path(path)
 
 
 def write_text(path: str | Path, text: str) -> Path:

@@ -99,7 +99,7 @@ class CraneParams:
             raise ConfigError("l1", f"hook segment must satisfy 0 < l1 < l = {self.l} m, got {self.l1} m")
         if not 0.0 < self.gamma_max < math.pi / 2:
             raise ConfigError("gamma_max", f"must lie in (0, pi/2) rad, got {self.gamma_max}")
-        sag = (self.m_c + self.m_b + self.m1) * self.g / (4.0 * self.stiff)
+        sag = self.tyre_sag(0.0)
         if sag >= self.r:
             raise ConfigError(
                 "stiff",
@@ -107,17 +107,21 @@ class CraneParams:
                 "(masses too large or springs too soft for this crane)",
             )
 
+    def tyre_sag(self, m_p: float) -> float:
+        """How far the crane with payload ``m_p`` [kg] presses its four tyre springs at
+        rest [m]: (m_c + m_b [+ m1] + m_p) g / (4 stiff)."""
+        return (self.m_c + self.m_b + (self.m1 if self.is_double else 0.0) + m_p) * self.g / (4.0 * self.stiff)
+
     def check_payload_mass(self, mass: Any, field: str = "payload_mass") -> None:
         """A ConfigError naming ``field`` unless every ``mass`` [kg] is finite, at least
         ``MIN_PAYLOAD_KG`` (far lighter ones turn the simulation's state to NaN) and
         light enough that the crane with it does not press its tyre springs by the wheel
-        radius r or more ((m_c + m_b [+ m1] + m_p) g / (4 stiff) < r)."""
+        radius r or more (``tyre_sag`` < r)."""
         m = np.asarray(mass, dtype=float)
         if not (np.all(np.isfinite(m)) and np.all(m >= MIN_PAYLOAD_KG)):
             raise ConfigError(field, f"must be a number of kg of at least {MIN_PAYLOAD_KG:g}, got {mass!r}")
-        crane = self.m_c + self.m_b + (self.m1 if self.is_double else 0.0)
         heaviest = float(m.max())
-        sag = (crane + heaviest) * self.g / (4.0 * self.stiff)
+        sag = self.tyre_sag(heaviest)
         if sag >= self.r:
             raise ConfigError(
                 field, f"{heaviest:g} kg would press the tyre springs {sag:.3g} m, beyond the wheel radius {self.r} m"

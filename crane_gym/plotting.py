@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from crane_gym.fileio import atomic
+from crane_gym.fileio import save_figure
 from crane_gym.stability.load_chart import ChartSpec, Curve
 
 
@@ -49,8 +49,7 @@ def plot_load_chart(
     if footer:
         fig.text(0.01, 0.01, footer, fontsize=7, color="0.4")
     fig.tight_layout()
-    with atomic(out) as tmp:
-        fig.savefig(tmp, dpi=110)
+    save_figure(fig, out, 110)
     return out
 
 
@@ -86,8 +85,7 @@ def plot_agreement_overlays(series: dict[str, list[dict]], dt: float, out: str |
     if footer:
         fig.text(0.01, 0.003, footer, fontsize=7, color="0.4")
     fig.tight_layout(rect=(0, 0.01, 1, 1))
-    with atomic(out) as tmp:
-        fig.savefig(tmp, dpi=100)
+    save_figure(fig, out, 100)
     return out
 
 
@@ -113,6 +111,5 @@ def plot_agreement_bucking(cells: Sequence[dict], out: str | Path, footer: str =
     if footer:
         fig.text(0.01, 0.01, footer, fontsize=7, color="0.4")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    with atomic(out) as tmp:
-        fig.savefig(tmp, dpi=110)
+    save_figure(fig, out, 110)
     return out

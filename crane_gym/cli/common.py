@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 from crane_gym.errors import UserError
@@ -47,3 +48,17 @@ def emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
 def footer(args: argparse.Namespace) -> str:
     """The command line as typed (``main`` puts it on ``args``), for figure footers."""
     return args.command_line
+
+
+def add_batch_args(p: argparse.ArgumentParser, config: str, out_dir: str) -> None:
+    """``--config``, ``--out-dir`` and ``--workers`` of a subcommand that regenerates a
+    results/ folder."""
+    p.add_argument("--config", default=config)
+    p.add_argument("--out-dir", default=out_dir)
+    p.add_argument("--workers", type=int, default=2, help="processes")
+
+
+def batch_command(args: argparse.Namespace) -> str:
+    """The command line a regenerated folder records: the subcommand, its config and
+    output folder (not ``--workers``, which does not change the results)."""
+    return f"crane-gym {args.command} --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"

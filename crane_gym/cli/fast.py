@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from crane_gym.cli.common import emit
+from crane_gym.cli.common import add_batch_args, batch_command, emit
 from crane_gym.params import PENDULUMS
 
 
@@ -36,7 +36,7 @@ def cmd_agree_all(args: argparse.Namespace) -> None:
     from crane_gym.experiments.agree import AgreeConfig, agree_all
 
     cfg = configio.load(AgreeConfig, args.config)
-    command = f"crane-gym agree-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
+    command = batch_command(args)
     for path in agree_all(cfg, Path(args.out_dir), command, args.workers):
         print(f"wrote {path}")
 
@@ -55,7 +55,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_agree)
 
     p = sub.add_parser("agree-all", help="every cell of a config (regenerates results/fast)")
-    p.add_argument("--config", default="configs/fast/agree.yaml")
-    p.add_argument("--out-dir", default="results/fast")
-    p.add_argument("--workers", type=int, default=2, help="processes")
+    add_batch_args(p, "configs/fast/agree.yaml", "results/fast")
     p.set_defaults(func=cmd_agree_all)

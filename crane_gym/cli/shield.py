@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from crane_gym.cli.common import at_least, emit
+from crane_gym.cli.common import add_batch_args, at_least, batch_command, emit
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
@@ -32,9 +32,7 @@ def cmd_shield_eval_all(args: argparse.Namespace) -> None:
     from crane_gym.experiments.shield import EvalConfig, evaluate_all
 
     cfg = configio.load(EvalConfig, args.config)
-    command = (
-        f"crane-gym shield-eval-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
-    )
+    command = batch_command(args)
     for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers):
         print(f"wrote {path}")
 
@@ -79,9 +77,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_shield_eval)
 
     p = sub.add_parser("shield-eval-all", help="every cell of a config with and without the shield (results/shield)")
-    p.add_argument("--config", default="configs/shield/eval.yaml")
-    p.add_argument("--out-dir", default="results/shield")
-    p.add_argument("--workers", type=int, default=2, help="processes")
+    add_batch_args(p, "configs/shield/eval.yaml", "results/shield")
     p.set_defaults(func=cmd_shield_eval_all)
 
     p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")

@@ -8,9 +8,10 @@ from crane_gym.cli.common import emit
 
 
 def cmd_soak(args: argparse.Namespace) -> None:
+    import crane_gym
     from crane_gym.experiments.soak import soak
 
-    num_envs = args.num_envs if args.num_envs is not None else (1024 if "Fast" in args.env else 1)
+    num_envs = args.num_envs if args.num_envs is not None else (1024 if args.env in crane_gym.FAST_ENV_IDS else 1)
     result = soak(args.env, args.steps, num_envs, args.shield, args.cycles, args.seed, progress=not args.json)
     text = "\n".join(f"{k:32s} {v:.4g}" if isinstance(v, float) else f"{k:32s} {v}" for k, v in result.items())
     emit(args, result, text)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from crane_gym.cli.common import add_crane_args, crane, emit, footer
+from crane_gym.cli.common import add_batch_args, add_crane_args, batch_command, crane, emit, footer
 from crane_gym.errors import UserError
 from crane_gym.stability.pseudo_dynamic import MOTIONS
 from crane_gym.stability.swing import bang_coast_bang_timed_swing
@@ -60,9 +60,7 @@ def cmd_validate_all(args: argparse.Namespace) -> None:
     from crane_gym.validation.report import load_validation_specs, write_validation
 
     charts = load_validation_specs(args.config)
-    command = (
-        f"crane-gym validate-all --config {Path(args.config).as_posix()} --out-dir {Path(args.out_dir).as_posix()}"
-    )
+    command = batch_command(args)
     for path in write_validation(crane(args), charts, Path(args.out_dir), command, args.workers):
         print(f"wrote {path}")
 
@@ -84,8 +82,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_validate)
 
     p = sub.add_parser("validate-all", help="every validation chart of a config (regenerates results/validation)")
-    p.add_argument("--config", default="configs/validation/thesis.yaml")
-    p.add_argument("--out-dir", default="results/validation")
-    p.add_argument("--workers", type=int, default=2, help="processes")
+    add_batch_args(p, "configs/validation/thesis.yaml", "results/validation")
     add_crane_args(p)
     p.set_defaults(func=cmd_validate_all)

@@ -18,13 +18,11 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
-from crane_gym.experiments.policies import check_policy
+from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import Episode, paired_times, play, run_parallel, summarize
-from crane_gym.fileio import atomic, write_text
+from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
-
-SCRIPTED = ("random", "aggressive")
 
 
 class Job(NamedTuple):
@@ -239,6 +237,5 @@ def _plot(cells: dict[str, Any], path: Path, command: str) -> None:
     ax.set_title("Stability shield: tip-overs on the same seeds", fontsize=10)
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    with atomic(path) as tmp:
-        fig.savefig(tmp, dpi=120)
+    save_figure(fig, path, 120)
     plt.close(fig)

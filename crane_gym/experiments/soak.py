@@ -131,7 +131,9 @@ def soak(
 
 def _cycles(env_id: str, num_envs: int, shield: bool, cycles: int, seed: int) -> dict[str, Any]:
     """``cycles`` times make, reset, 10 steps, close; memory and clients around them."""
-    pybullet_env = num_envs == 1 and "Fast" not in env_id
+    import crane_gym
+
+    pybullet_env = env_id in crane_gym.ENV_IDS
 
     def once(k: int) -> None:
         env = _make(env_id, num_envs, shield)
