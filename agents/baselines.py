@@ -23,7 +23,9 @@ reserve of ``final_reserve_n`` is executed (else the most stable): a crane opera
 load chart, in the shield's terms.
 
 :class:`ZeroVibration` convolves every planned acceleration with a ZV shaper
-(impulses 1/2, 1/2 half a period apart) per pendulum mode: omega = sqrt(g/l) for the
+(impulses 1/2, 1/2 half a period apart) or, ``zvd``, a ZVD shaper (1/4, 1/2, 1/4, a
+period in all: zero residual swing and zero sensitivity to the mode's frequency, so a
+cable longer than planned leaves little swing) per pendulum mode: omega = sqrt(g/l) for the
 single pendulum, both modes of [4.1]-[4.2] for the double (the shapers convolved).
 The standard anti-sway practice: the same moves end with (nearly) no residual swing,
 at the price of half a period per shaped mode. ``zv-half`` is ZV at half of every
@@ -44,10 +46,13 @@ import numpy as np
 from crane_gym.configio import ConfigError, as_float
 from crane_gym.envs.common import PAYLOAD_VELOCITY_SCALE, TARGET_SCALE
 from crane_gym.errors import UserError
+from crane_gym.params import CraneParams
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.swing import double_pendulum_modes
 
-BASELINES = ("bang-coast-bang", "zv", "zv-half")
+BASELINES = ("bang-coast-bang", "zv", "zv-half", "zvd")
+#: Input shapers per undamped mode: impulse amplitudes at multiples of half a period.
+SHAPERS = {"zv": (0.5, 0.5), "zvd": (0.25, 0.5, 0.25)}
 
 
 @dataclass(frozen=True)
@@ -75,13 +80,17 @@ class BaselineGains:
             raise ConfigError("gains", "accel_scale, drive_accel and turn_accel are fractions of the limits (<= 1)")
 
 
-def shaper(omegas: list[float]) -> tuple[np.ndarray, np.ndarray]:
-    """Impulse times [s] and amplitudes of the ZV shapers of undamped modes ``omegas``
-    [rad/s], convolved: per mode (0, 1/2) at (0, pi / omega)."""
+def shaper(omegas: list[float], kind: str = "zv") -> tuple[np.ndarray, np.ndarray]:
+    """Impulse times [s] and amplitudes of the shapers of undamped modes ``omegas``
+    [rad/s], convolved (Singer and Seering 1990): per mode, ZV (1/2, 1/2) at
+    (0, pi / omega); ZVD (1/4, 1/2, 1/4) at (0, pi / omega, 2 pi / omega), whose residual
+    vibration also has zero slope in omega, so it tolerates a frequency error."""
+    if kind not in SHAPERS:
+        raise UserError(f"shaper: expected one of {', '.join(SHAPERS)}, got {kind!r}")
     times, amps = np.zeros(1), np.ones(1)
     for w in omegas:
-        times = np.concatenate([times, times + math.pi / w])
-        amps = np.concatenate([amps, amps]) / 2.0
+        times = np.concatenate([times + k * math.pi / w for k in range(len(SHAPERS[kind]))])
+        amps = np.concatenate([amps * a for a in SHAPERS[kind]])
     return times, amps
 
 
@@ -129,15 +138,26 @@ def _wrap(a: float) -> float:
 
 class PointAndDrive:
     """The planned manoeuvre and the settle phase (module docstring); ``shaped``
-    selects ZV input shaping. Call :meth:`reset` at each episode start (the plan is
+    selects input shaping by ``shaping`` (a key of ``SHAPERS``). Call :meth:`reset` at each episode start (the plan is
     made on the first call after it), then call it with observations."""
 
-    def __init__(self, env, shaped: bool = False, gains: BaselineGains | None = None) -> None:
+    def __init__(
+        self,
+        env,
+        shaped: bool = False,
+        gains: BaselineGains | None = None,
+        shaping: str = "zv",
+        plan_crane: CraneParams | None = None,
+    ) -> None:
         base = env.unwrapped
-        self.p, self.lim, self.dt = base.params, base.limits, base.dt
+        self.lim, self.dt = base.limits, base.dt
+        #: the crane the plan is made for: the env's, or ``plan_crane`` (a controller designed
+        #: for a nominal crane that runs on another, e.g. a longer cable)
+        self.p = base.params if plan_crane is None else plan_crane.replace(pendulum=base.params.pendulum)
         self.mass_scale = base.payload_mass_range[1]
         self.i = {name: k for k, name in enumerate(base.observation_names)}
         self.shaped = shaped
+        self.shaping = shaping
         self.gains = gains or BaselineGains()
         self.model = StabilityModel(self.p)
         self.reset()
@@ -174,7 +194,7 @@ class PointAndDrive:
         """Candidate manoeuvres (each turn solution x boom forward or back); the
         shortest whose final pose keeps ``final_reserve_n``, else the most stable."""
         p = self.p
-        times, amps = shaper(self._omegas(o))
+        times, amps = shaper(self._omegas(o), self.shaping)
         beta0 = math.atan2(o["sin_slew"], o["cos_slew"])
         gamma0 = o["steering"] * self.lim.steer_max
         radius = self._radius(o["luff"])
@@ -278,19 +298,29 @@ class PointAndDrive:
 
 
 class ZeroVibration(PointAndDrive):
-    """:class:`PointAndDrive` with every planned acceleration ZV-shaped."""
+    """:class:`PointAndDrive` with every planned acceleration ZV-shaped (``shaping="zvd"``:
+    ZVD-shaped, a full period per mode instead of half)."""
 
-    def __init__(self, env, gains: BaselineGains | None = None) -> None:
-        super().__init__(env, shaped=True, gains=gains)
+    def __init__(
+        self, env, gains: BaselineGains | None = None, shaping: str = "zv", plan_crane: CraneParams | None = None
+    ) -> None:
+        super().__init__(env, shaped=True, gains=gains, shaping=shaping, plan_crane=plan_crane)
 
 
-def make_baseline(name: str, env, gains: BaselineGains | None = None) -> PointAndDrive:
-    """``bang-coast-bang``, ``zv`` or ``zv-half`` (ZV at half the acceleration and speed
-    limits: slow enough for the stability shield's backup, see the module docstring)."""
+def make_baseline(
+    name: str, env, gains: BaselineGains | None = None, plan_crane: CraneParams | None = None
+) -> PointAndDrive:
+    """``bang-coast-bang``, ``zv``, ``zv-half`` (ZV at half the acceleration and speed
+    limits: slow enough for the stability shield's backup, see the module docstring) or
+    ``zvd`` (ZVD at the full limits: robust to a cable length other than the model's),
+    planned for ``plan_crane`` (None: the env's crane)."""
     if name == "bang-coast-bang":
-        return PointAndDrive(env, gains=gains)
+        return PointAndDrive(env, gains=gains, plan_crane=plan_crane)
     if name == "zv":
-        return ZeroVibration(env, gains=gains)
+        return ZeroVibration(env, gains=gains, plan_crane=plan_crane)
     if name == "zv-half":
-        return ZeroVibration(env, gains=dataclasses.replace(gains or BaselineGains(), accel_scale=0.5))
+        half = dataclasses.replace(gains or BaselineGains(), accel_scale=0.5)
+        return ZeroVibration(env, gains=half, plan_crane=plan_crane)
+    if name == "zvd":
+        return ZeroVibration(env, gains=gains, shaping="zvd", plan_crane=plan_crane)
     raise UserError(f"policy: expected one of {', '.join(BASELINES)}, got {name!r}")

@@ -66,6 +66,7 @@ class TrainConfig:
     """One training run: the env, the shield, the residual baseline, PPO, logging."""
 
     pendulum: str = "single"
+    fast: bool = False  #: train on the batched fast env (``MobileBoomCraneFast-v0``), n_envs in one process
     shield: bool = False  #: train through the stability shield
     shield_threshold_n: float = 50.0  #: its holding-load buffer [N]
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
@@ -77,7 +78,8 @@ class TrainConfig:
     reward_weights: dict[str, float] = field(default_factory=dict)  #: RewardWeights fields to change
     total_timesteps: int = 100_000
     seed: int = 0
-    n_envs: int = 2  #: SubprocVecEnv workers (1: in-process DummyVecEnv)
+    n_envs: int = 2  #: SubprocVecEnv workers (1: in-process DummyVecEnv); with ``fast``, the batch size
+    torch_threads: int = 1  #: threads of the learner (the PyBullet env workers need the other cores)
     normalize: bool = True  #: VecNormalize observations and rewards (stats saved beside the model)
     eval_freq: int = 10_000  #: timesteps between periodic evaluations (0: none)
     eval_episodes: int = 5
@@ -88,8 +90,9 @@ class TrainConfig:
         as_choice(self.pendulum, "pendulum", PENDULUMS)
         if not isinstance(self.shield, bool):
             raise ConfigError("shield", f"expected true or false, got {self.shield!r}")
-        if not isinstance(self.normalize, bool):
-            raise ConfigError("normalize", f"expected true or false, got {self.normalize!r}")
+        for name in ("fast", "normalize"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))
@@ -115,6 +118,13 @@ class TrainConfig:
         as_int(self.total_timesteps, "total_timesteps")
         as_int(self.seed, "seed", 0)
         as_int(self.n_envs, "n_envs")
+        as_int(self.torch_threads, "torch_threads")
+        if self.fast and self.shield:
+            raise ConfigError(
+                "shield", "the stability shield wraps the PyBullet env only: fast: true needs shield: false"
+            )
+        if self.fast and self.residual != "none":
+            raise ConfigError("residual", "the residual wrapper runs per PyBullet env: fast: true needs residual: none")
         for name in ("eval_freq", "checkpoint_freq"):
             as_int(getattr(self, name), name, 0)
         as_int(self.eval_episodes, "eval_episodes")

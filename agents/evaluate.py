@@ -24,7 +24,7 @@ import json
 import math
 import shlex
 import sys
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -32,7 +32,7 @@ import numpy as np
 
 from agents.baselines import BASELINES
 from crane_gym import configio
-from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
+from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, reject_unknown
 from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit as commit
 from crane_gym.experiments.policies import NAMES, model_path
@@ -63,18 +63,26 @@ class EpisodeJob(NamedTuple):
     start_reserve_n: float  #: start poses keep this static holding-load reserve [N] (0: any)
     seed: int
     model: int = 0  #: which of the policy's models (the record's ``model``)
+    crane: str | None = None  #: the simulated crane's YAML (None: the lab crane); planners plan for the lab crane
 
 
 def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
-    """The env for ``job`` and a fresh policy for it (``crane_gym.experiments.policies.make``)."""
+    """The env for ``job`` and a fresh policy for it (``crane_gym.experiments.policies.make``).
+    With ``job.crane`` the env simulates that crane while the planners plan for the lab
+    crane they were designed for (and the agents were trained on); the shield models
+    the simulated crane."""
     from crane_gym.experiments.policies import make
+    from crane_gym.params import CraneParams
 
     kwargs: dict[str, Any] = {"start_reserve_n": job.start_reserve_n}
     if job.payload_mass is not None:
         kwargs["payload_mass_range"] = tuple(job.payload_mass)
+    if job.crane is not None:
+        kwargs["crane"] = job.crane
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
-    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed)
+    plan = CraneParams() if job.crane is not None else None
+    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed, plan)
 
 
 def run_episode(job: EpisodeJob) -> Episode:
@@ -97,10 +105,12 @@ def evaluate(
     workers: int = 2,
     progress: bool = True,
     model: int = 0,
+    crane: str | None = None,
 ) -> list[Episode]:
-    """Episodes of ``policy`` on seeds ``seed .. seed + episodes - 1``."""
+    """Episodes of ``policy`` on seeds ``seed .. seed + episodes - 1`` (``crane``: the
+    simulated crane's YAML, see :class:`EpisodeJob`)."""
     jobs = [
-        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model)
+        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model, crane)
         for s in range(seed, seed + episodes)
     ]
     arm = "shielded" if shield_n is not None else "unshielded"
@@ -109,19 +119,47 @@ def evaluate(
 
 # ---------------------------------------------------------------------- the grid
 @dataclass(frozen=True)
+class Regime:
+    """The conditions of a block of the grid: payload masses, the simulated crane, starts."""
+
+    payload_mass: tuple[float, float] = (0.5, 2.5)  #: [kg]
+    crane: str | None = None  #: the simulated crane's YAML (None: the lab crane, as trained and planned)
+    start_reserve_n: float = 0.0  #: start poses keep this static holding-load reserve [N] (0: the env's default)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
+        if self.crane is not None and (not isinstance(self.crane, str) or not Path(self.crane).is_file()):
+            raise ConfigError("crane", f"expected the path of a crane YAML file, got {self.crane!r}")
+        reserve = as_float(self.start_reserve_n, "start_reserve_n")
+        if reserve < 0.0:
+            raise ConfigError("start_reserve_n", f"must not be negative, got {reserve}")
+        object.__setattr__(self, "start_reserve_n", reserve)
+
+    def describe(self) -> str:
+        text = f"payload {self.payload_mass[0]:g}-{self.payload_mass[1]:g} kg"
+        text += f", crane `{self.crane}`" if self.crane else ", the lab crane"
+        return text + (
+            f", start poses with a static holding-load reserve >= {self.start_reserve_n:g} N"
+            if self.start_reserve_n
+            else ", the env's default starts"
+        )
+
+
+@dataclass(frozen=True)
 class GridConfig:
     """``configs/eval/*.yaml``: every agent (one model per training seed) and baseline,
-    shield off and on, on the same seeds."""
+    shield off and on, on the same seeds, for each pendulum and regime. An agent's
+    models are grouped by the pendulum each was trained on (its ``config.yaml``) and
+    evaluated on that pendulum only."""
 
-    agents: dict[str, tuple[str, ...]]  #: label -> run directories, one per training seed
+    agents: dict[str, tuple[str, ...]]  #: label -> run directories (training seeds; single and double)
     baselines: tuple[str, ...] = DEFAULT_BASELINES
-    pendulum: str = "single"
-    payload_mass: tuple[float, float] = (0.5, 2.5)
-    start_reserve_n: float = 0.0  #: start poses keep this static holding-load reserve [N]
+    pendulums: tuple[str, ...] = ("single",)
+    regimes: dict[str, Regime] = field(default_factory=lambda: {"nominal": Regime()})
     episodes: int = 200  #: per cell (per training seed for the agents)
     seed: int = 200_000  #: first evaluation seed, clear of training and shield seeds
     threshold_n: float = DEFAULT_THRESHOLD_N
-    gifs: int = 0  #: seeds recorded as GIFs, shield off and on
+    gifs: int = 0  #: seeds recorded as GIFs, shield off and on (first pendulum and regime)
     gif_policy: str = ""  #: a label of agents (its first model) or baselines; "": the first agent
 
     def __post_init__(self) -> None:
@@ -139,12 +177,27 @@ class GridConfig:
         for k, b in enumerate(base):
             as_choice(b, f"baselines[{k}]", POLICIES)
         object.__setattr__(self, "baselines", tuple(base))
-        as_choice(self.pendulum, "pendulum", PENDULUMS)
-        object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
-        reserve = as_float(self.start_reserve_n, "start_reserve_n")
-        if reserve < 0.0:
-            raise ConfigError("start_reserve_n", f"must not be negative, got {reserve}")
-        object.__setattr__(self, "start_reserve_n", reserve)
+        pends = self.pendulums
+        if isinstance(pends, str) or not isinstance(pends, (list, tuple)) or not pends:
+            raise ConfigError("pendulums", f"expected a non-empty list of {', '.join(PENDULUMS)}, got {pends!r}")
+        for k, p in enumerate(pends):
+            as_choice(p, f"pendulums[{k}]", PENDULUMS)
+        object.__setattr__(self, "pendulums", tuple(dict.fromkeys(pends)))
+        if not isinstance(self.regimes, dict) or not self.regimes:
+            raise ConfigError("regimes", f"expected a mapping of name to regime, got {self.regimes!r}")
+        regimes = {}
+        for name, regime in self.regimes.items():
+            if isinstance(regime, Regime):
+                regimes[str(name)] = regime
+                continue
+            if not isinstance(regime, dict):
+                raise ConfigError(f"regimes.{name}", f"expected a mapping, got {regime!r}")
+            reject_unknown(regime, [f.name for f in fields(Regime)], f"regimes.{name}")
+            try:
+                regimes[str(name)] = Regime(**regime)
+            except ConfigError as exc:
+                raise ConfigError(f"regimes.{name}.{exc.field}", str(exc).split(": ", 1)[1]) from exc
+        object.__setattr__(self, "regimes", regimes)
         as_int(self.episodes, "episodes")
         as_int(self.seed, "seed", 0)
         threshold = as_float(self.threshold_n, "threshold_n")
@@ -163,6 +216,18 @@ class GridConfig:
     def policy_spec(self, label: str) -> str:
         """The EpisodeJob policy of a label: the first model of an agent, or a baseline."""
         return f"model:{self.agents[label][0]}" if label in self.agents else label
+
+    def blocks(self) -> list[tuple[str, str, Regime]]:
+        """(key, pendulum, regime name) of every block of cells, pendulum-major."""
+        return [(f"{p} / {r}", p, r) for p in self.pendulums for r in self.regimes]
+
+
+def model_pendulum(run_dir: str) -> str:
+    """The pendulum a model was trained on (its ``config.yaml``; a bare zip: single)."""
+    from agents.config import load_train_config
+
+    where = model_path(run_dir)
+    return load_train_config(where / "config.yaml").pendulum if where.is_dir() else "single"
 
 
 def load_grid(path: str | Path) -> GridConfig:
@@ -184,44 +249,79 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
     return {"mean": float(np.mean(values)), "std": float(np.std(values)), "min": min(values), "max": max(values)}
 
 
-def run_grid(cfg: GridConfig, workers: int = 2, progress: bool = True) -> dict[str, Any]:
-    """Every cell: for the agents, each training seed on the same evaluation seeds
-    (summaries per seed, their spread, and all episodes pooled)."""
-    policies: dict[str, tuple[str, ...]] = {
-        **{label: tuple(f"model:{d}" for d in dirs) for label, dirs in cfg.agents.items()},
-        **{b: (b,) for b in cfg.baselines},
-    }
-    cells: dict[str, Any] = {}
-    for label, specs in policies.items():
-        cell: dict[str, Any] = {"policies": list(specs)}
-        for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
-            per_seed = [
-                evaluate(
-                    spec,
-                    shield_n,
-                    cfg.episodes,
-                    cfg.seed,
-                    cfg.pendulum,
-                    cfg.payload_mass,
-                    cfg.start_reserve_n,
-                    workers,
-                    progress,
-                    model=k,
-                )
-                for k, spec in enumerate(specs)
-            ]
-            pooled = [e for eps in per_seed for e in eps]
-            summaries = [summarize(eps) for eps in per_seed]
-            cell[arm] = {
-                **summarize(pooled),
-                "per_seed": summaries,
-                "spread": {k: _spread(summaries, k) for k in ("success_rate", "bucking_rate", "mean_time_s")},
-                "records": [e.as_dict(4) for e in pooled],
-            }
-        off, on = (records(cell[arm]) for arm in ("off", "on"))
-        cell["shield_time_cost"] = paired_times(off, on, by_model_and_seed)
-        cells[label] = cell
-    return cells
+def run_grid(
+    cfg: GridConfig,
+    workers: int = 2,
+    progress: bool = True,
+    cache: Path | None = None,
+    pendulums: tuple[str, ...] | None = None,
+) -> dict[str, Any]:
+    """Every block (pendulum and regime) and cell: for the agents, each training seed on
+    the same evaluation seeds (summaries per seed, their spread, and all episodes
+    pooled). Returns ``{block key: {label: cell}}``. With ``cache``, each finished block
+    is saved there (``<pendulum>_<regime>.json``, with the grid config and the commit)
+    and reused by a later call with the same config at the same commit (uncommitted
+    edits are not told apart): an interrupted grid resumes, and blocks run in separate
+    processes come together. ``pendulums`` runs only those pendulums' blocks
+    (the others: from the cache, or left out)."""
+    pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
+    config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
+    blocks: dict[str, Any] = {}
+    for key, pendulum, name in cfg.blocks():
+        saved = None if cache is None else cache / f"{pendulum}_{name}.json"
+        if saved is not None and saved.is_file():
+            data = json.loads(saved.read_text())
+            if data.get("config") == config and data.get("commit") == commit():
+                blocks[key] = data["cells"]
+                continue
+        if pendulums is not None and pendulum not in pendulums:
+            continue
+        regime = cfg.regimes[name]
+        policies: dict[str, tuple[str, ...]] = {
+            **{
+                label: tuple(f"model:{d}" for d in dirs if pendulum_of_dir[d] == pendulum)
+                for label, dirs in cfg.agents.items()
+            },
+            **{b: (b,) for b in cfg.baselines},
+        }
+        cells: dict[str, Any] = {}
+        for label, specs in policies.items():
+            if not specs:  # no model of this agent for this pendulum
+                continue
+            cell: dict[str, Any] = {"policies": list(specs)}
+            for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
+                per_seed = [
+                    evaluate(
+                        spec,
+                        shield_n,
+                        cfg.episodes,
+                        cfg.seed,
+                        pendulum,
+                        regime.payload_mass,
+                        regime.start_reserve_n,
+                        workers,
+                        progress,
+                        model=k,
+                        crane=regime.crane,
+                    )
+                    for k, spec in enumerate(specs)
+                ]
+                pooled = [e for eps in per_seed for e in eps]
+                summaries = [summarize(eps) for eps in per_seed]
+                cell[arm] = {
+                    **summarize(pooled),
+                    "per_seed": summaries,
+                    "spread": {k: _spread(summaries, k) for k in ("success_rate", "bucking_rate", "mean_time_s")},
+                    "records": [e.as_dict(4) for e in pooled],
+                }
+            off, on = (records(cell[arm]) for arm in ("off", "on"))
+            cell["shield_time_cost"] = paired_times(off, on, by_model_and_seed)
+            cells[label] = cell
+        blocks[key] = cells
+        if saved is not None:
+            saved.parent.mkdir(parents=True, exist_ok=True)
+            write_text(saved, json.dumps({"config": config, "commit": commit(), "cells": cells}) + "\n")
+    return blocks
 
 
 def records(summary: dict[str, Any]) -> list[Episode]:
@@ -246,55 +346,67 @@ def _with_spread(summary: dict[str, Any], key: str) -> str:
 
 
 def table(data: dict[str, Any], reference: str = "zv") -> str:
-    """The Markdown tables of a grid result (``evaluation.md``); delivery times are also
-    compared with ``reference`` (unshielded) on the seeds both delivered."""
-    cfg, cells = data["config"], data["cells"]
+    """The Markdown tables of a grid result (``evaluation.md``), one section per block;
+    delivery times are also compared with ``reference`` (unshielded) on the seeds both
+    delivered."""
+    cfg = data["config"]
     lines = [
-        f"Generated by `{data['command']}` at commit `{data['commit']}`: {cfg['pendulum']} pendulum, payload "
-        f"{cfg['payload_mass'][0]:g}-{cfg['payload_mass'][1]:g} kg, start poses with a static holding-load reserve "
-        f">= {cfg['start_reserve_n']:g} N, evaluation seeds {cfg['seed']}..{cfg['seed'] + cfg['episodes'] - 1} "
-        f"for every cell ({cfg['episodes']} episodes per policy and model; a PPO row pools one model per training "
-        f"seed, in brackets the range over the seeds), shield buffer {cfg['threshold_n']:g} N.",
-        "",
-        "| policy | shield | episodes | success | bucking | mean time [s] | median time [s] "
-        f"| time vs {reference} off, same seeds [s] | return | lowest margin p5 / median [deg] | interventions / step |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        f"Generated by `{data['command']}` at commit `{data['commit']}`: evaluation seeds "
+        f"{cfg['seed']}..{cfg['seed'] + cfg['episodes'] - 1} for every cell ({cfg['episodes']} episodes per policy "
+        "and model; a PPO row pools one model per training seed, in brackets the range over the seeds), shield "
+        f"buffer {cfg['threshold_n']:g} N.",
     ]
-    ref = records(cells[reference]["off"]) if reference in cells else None
-    for label, cell in cells.items():
-        for arm in ("off", "on"):
-            s = cell[arm]
-            m = s["min_margin_deg"]
-            versus = "-"
-            if ref is not None:
-                pair = paired_times(ref, records(s), by_seed)
-                if pair["episodes"]:
-                    versus = f"{pair['second_mean_time_s']:.2f} vs {pair['first_mean_time_s']:.2f} ({pair['episodes']})"
+    for key, cells in data["cells"].items():
+        pendulum, name = key.split(" / ")
+        regime = Regime(**{**cfg["regimes"][name], "payload_mass": tuple(cfg["regimes"][name]["payload_mass"])})
+        lines += [
+            "",
+            f"## {pendulum} pendulum, {name}: {regime.describe()}",
+            "",
+            "| policy | shield | episodes | success | bucking | mean time [s] | median time [s] "
+            f"| time vs {reference} off, same seeds [s] | return | lowest margin p5 / median [deg] "
+            "| interventions / step |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        ref = records(cells[reference]["off"]) if reference in cells else None
+        for label, cell in cells.items():
+            for arm in ("off", "on"):
+                s = cell[arm]
+                m = s["min_margin_deg"]
+                versus = "-"
+                if ref is not None:
+                    pair = paired_times(ref, records(s), by_seed)
+                    if pair["episodes"]:
+                        versus = (
+                            f"{pair['second_mean_time_s']:.2f} vs {pair['first_mean_time_s']:.2f} ({pair['episodes']})"
+                        )
+                lines.append(
+                    f"| {label} | {arm} | {s['episodes']} | {_with_spread(s, 'success_rate')} "
+                    f"| {_with_spread(s, 'bucking_rate')} | {_sec(s['mean_time_s'])} | {_sec(s['median_time_s'])} "
+                    f"| {versus} | {s['mean_return']:.2f} | {m['p5']:.1f} / {m['median']:.1f} "
+                    f"| {s['interventions_per_step']:.2f} |"
+                )
+        lines += [
+            "",
+            "What the shield costs in time, over the episodes delivered both without and with it (same seed and "
+            "model):",
+            "",
+            "| policy | episodes delivered both | mean time off [s] | mean time on [s] |",
+            "|---|---|---|---|",
+        ]
+        for label, cell in cells.items():
+            c = cell["shield_time_cost"]
             lines.append(
-                f"| {label} | {arm} | {s['episodes']} | {_with_spread(s, 'success_rate')} "
-                f"| {_with_spread(s, 'bucking_rate')} | {_sec(s['mean_time_s'])} | {_sec(s['median_time_s'])} "
-                f"| {versus} | {s['mean_return']:.2f} | {m['p5']:.1f} / {m['median']:.1f} "
-                f"| {s['interventions_per_step']:.2f} |"
+                f"| {label} | {c['episodes']} | {_sec(c['first_mean_time_s'])} | {_sec(c['second_mean_time_s'])} |"
             )
-    lines += [
-        "",
-        "What the shield costs in time, over the episodes delivered both without and with it (same seed and model):",
-        "",
-        "| policy | episodes delivered both | mean time off [s] | mean time on [s] |",
-        "|---|---|---|---|",
-    ]
-    for label, cell in cells.items():
-        c = cell["shield_time_cost"]
-        lines.append(
-            f"| {label} | {c['episodes']} | {_sec(c['first_mean_time_s'])} | {_sec(c['second_mean_time_s'])} |"
-        )
     return "\n".join(lines) + "\n"
 
 
 def gif_seeds(cfg: GridConfig, cells: dict[str, Any]) -> list[int]:
     """``cfg.gifs`` seeds for the GIFs: first those where the GIF policy (its first
-    model) bucked without the shield, then the first evaluation seeds."""
-    if cfg.gif_label is None or not cfg.gifs:
+    model) bucked without the shield, then the first evaluation seeds (``cells``: one
+    block's)."""
+    if cfg.gif_label is None or not cfg.gifs or cfg.gif_label not in cells:
         return []
     episodes = records(cells[cfg.gif_label]["off"])
     bucked = [e.seed for e in episodes if e.model == 0 and e.outcome == "bucking"]
@@ -303,17 +415,22 @@ def gif_seeds(cfg: GridConfig, cells: dict[str, Any]) -> list[int]:
 
 
 def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
-    """The GIF policy (``cfg.gif_label``), shield off and on, on each of ``seeds``."""
+    """The GIF policy (``cfg.gif_label``), shield off and on, on each of ``seeds``, in
+    the first block (pendulum and regime)."""
     from crane_gym.experiments.record import write_frames
 
     if not seeds or cfg.gif_label is None:
         return []
     spec = cfg.policy_spec(cfg.gif_label)
+    _, pendulum, name = cfg.blocks()[0]
+    regime = cfg.regimes[name]
     paths = []
     out_dir.mkdir(parents=True, exist_ok=True)
     for seed in seeds:
         for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
-            job = EpisodeJob(spec, shield_n, cfg.pendulum, cfg.payload_mass, cfg.start_reserve_n, seed)
+            job = EpisodeJob(
+                spec, shield_n, pendulum, regime.payload_mass, regime.start_reserve_n, seed, crane=regime.crane
+            )
             env, policy = build(job, render=True)
             frames: list = []
             try:
@@ -321,8 +438,8 @@ def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
                 fps = env.metadata["render_fps"]
             finally:
                 env.close()
-            name = cfg.gif_label.lower().replace(" ", "_")
-            path = out_dir / f"{name}_seed{seed}_shield_{arm}_{episode.outcome}.gif"
+            label = cfg.gif_label.lower().replace(" ", "_").replace("(", "").replace(")", "")
+            path = out_dir / f"{label}_seed{seed}_shield_{arm}_{episode.outcome}.gif"
             write_frames(frames[::3], path, max(fps // 3, 1))  # 8 frames/s keeps the files small
             paths.append(path)
     return paths
@@ -339,6 +456,7 @@ def write_grid(cfg: GridConfig, data: dict[str, Any], out_dir: Path) -> list[Pat
     figures.mkdir(exist_ok=True)
     written = [out_dir / "evaluation.json", out_dir / "evaluation.md"]
     written.append(plots.outcome_bars(data, figures / "outcomes.png"))
+    written.append(plots.delivery_times(data, figures / "delivery_times.png"))
     written.append(plots.margin_histograms(data, figures / "min_margins.png"))
     runs = {label: [Path(d) for d in dirs] for label, dirs in cfg.agents.items()}
     written.append(plots.learning_curves(runs, figures / "learning_curves.png", data["command"]))
@@ -372,6 +490,18 @@ def main(argv: list[str] | None = None) -> int:
         "--json", action="store_true", help="print the summary and the per-episode records as one JSON line"
     )
     parser.add_argument("--out", type=Path, default=Path("results"), help="--grid output directory")
+    parser.add_argument(
+        "--cache",
+        type=Path,
+        help="--grid: save each finished block here and reuse saved blocks of the same grid (default: "
+        "runs/eval_cache/<grid name>; 'none': no cache)",
+    )
+    parser.add_argument(
+        "--only-pendulum",
+        choices=PENDULUMS,
+        action="append",
+        help="--grid: run only this pendulum's blocks (repeatable); the rest come from the cache or are left out",
+    )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     progress = not args.no_progress
@@ -379,9 +509,18 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.grid is not None:
             cfg = load_grid(args.grid)
-            cells = run_grid(cfg, args.workers, progress)
-            data = {"command": command, "commit": commit(), "config": asdict(cfg), "cells": cells}
-            gifs = record_gifs(cfg, gif_seeds(cfg, cells), args.out / "gifs")
+            cache = args.cache or Path("runs") / "eval_cache" / args.grid.stem
+            only = tuple(args.only_pendulum) if args.only_pendulum else None
+            cells = run_grid(cfg, args.workers, progress, None if str(cache) == "none" else cache, only)
+            missing = [key for key, _, _ in cfg.blocks() if key not in cells]
+            if missing:
+                print(
+                    f"python -m agents.evaluate: not run (and not in the cache): {', '.join(missing)}", file=sys.stderr
+                )
+            if not cells:
+                return 1
+            data = {"command": command, "commit": commit(), "config": asdict(cfg), "missing": missing, "cells": cells}
+            gifs = record_gifs(cfg, gif_seeds(cfg, next(iter(cells.values()))), args.out / "gifs")
             for path in [*write_grid(cfg, data, args.out), *gifs]:
                 print(f"wrote {path}", file=sys.stderr)
             print(table(data))

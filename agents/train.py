@@ -2,9 +2,13 @@
 
     python -m agents.train --config configs/train/ppo_residual.yaml [--seed N] [--timesteps T] [--out DIR]
     python -m agents.train --resume RUN_DIR [--timesteps T]
+    python -m agents.train --report RUN_DIR
 
 
-Hyperparameters come from the YAML config (:mod:`agents.config`). The run directory
+Hyperparameters come from the YAML config (:mod:`agents.config`); with ``fast: true``
+the agent trains on ``n_envs`` fast envs batched in one process
+(``MobileBoomCraneFast-v0`` through :class:`~crane_gym.wrappers.sb3_vec_env.SB3VecEnvAdapter`),
+else on PyBullet envs in ``n_envs`` worker processes. The run directory
 (default ``runs/<config name>/seed<N>``) gets the resolved config (``config.yaml``), the
 exact command (``command.txt``), the model (``model.zip``), the observation
 normalization statistics (``vecnormalize.pkl``, if used), the Monitor logs
@@ -13,7 +17,9 @@ normalization statistics (``vecnormalize.pkl``, if used), the Monitor logs
 Ctrl-C or SIGTERM stops it cleanly: the model so far is saved in the run directory
 (loadable as any, ``interrupted.json`` says where it stopped; exit code 130) and
 ``--resume RUN_DIR`` continues it to the config's ``total_timesteps`` (or ``--timesteps``),
-appending to ``episodes.csv``. Requires the ``train`` extra.
+appending to ``episodes.csv``. ``--report`` prints a finished run's training rate and
+the steps and wall time at which its delivery rate first reached 90%. Requires the
+``train`` extra.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ import json
 import shlex
 import signal
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -52,6 +59,48 @@ def env_factory(cfg: TrainConfig):
     return make
 
 
+def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | None = None) -> Any:
+    """``num_envs`` fast envs of ``cfg`` in one batch (``MobileBoomCraneFastVecEnv``) as an
+    SB3 VecEnv (:class:`~crane_gym.wrappers.sb3_vec_env.SB3VecEnvAdapter`, with
+    ``VecMonitor``), env i seeded ``seed + i``."""
+    import gymnasium
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from crane_gym import env_id
+    from crane_gym.wrappers.sb3_vec_env import SB3VecEnvAdapter
+
+    envs = gymnasium.make_vec(
+        env_id(cfg.pendulum, fast=True),
+        num_envs=num_envs,
+        vectorization_mode="vector_entry_point",
+        autoreset=False,
+        **cfg.env_kwargs,
+    )
+    venv = SB3VecEnvAdapter(envs)
+    venv.seed(seed)
+    if monitor is not None:
+        monitor.mkdir(parents=True, exist_ok=True)
+    return VecMonitor(venv, filename=None if monitor is None else str(monitor / "monitor.csv"))
+
+
+def make_venv(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | None = None) -> Any:
+    """The training (or evaluation) VecEnv of ``cfg``: the fast env batched, or PyBullet
+    envs in subprocess workers (one in-process env for ``num_envs`` 1)."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    if cfg.fast:
+        return fast_vec_env(cfg, num_envs, seed, monitor)
+    vec_cls = SubprocVecEnv if num_envs > 1 else DummyVecEnv
+    return make_vec_env(
+        env_factory(cfg),
+        num_envs,
+        seed=seed,
+        vec_env_cls=vec_cls,
+        monitor_dir=None if monitor is None else str(monitor),
+    )
+
+
 class Interrupted(Exception):
     """Training stopped by SIGINT or SIGTERM; the run directory holds a loadable model."""
 
@@ -68,12 +117,11 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
     from agents.callbacks import SafetyStats
 
-    torch.set_num_threads(1)  # the env workers need the cores
+    torch.set_num_threads(cfg.torch_threads)
     run_dir.mkdir(parents=True, exist_ok=True)
     if resume:
         with (run_dir / "command.txt").open("a") as f:
@@ -81,10 +129,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     else:
         write_text(run_dir / "config.yaml", yaml.safe_dump(cfg.as_dict(), sort_keys=False))
         write_text(run_dir / "command.txt", command + "\n")
-    vec_cls = SubprocVecEnv if cfg.n_envs > 1 else DummyVecEnv
-    venv = make_vec_env(
-        env_factory(cfg), cfg.n_envs, seed=cfg.seed, vec_env_cls=vec_cls, monitor_dir=str(run_dir / "monitor")
-    )
+    venv = make_venv(cfg, cfg.n_envs, cfg.seed, run_dir / "monitor")
     if resume and cfg.normalize:
         venv = VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv)
     elif cfg.normalize:
@@ -125,7 +170,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         )
     eval_env = None
     if cfg.eval_freq:
-        eval_env = make_vec_env(env_factory(cfg), 1, seed=cfg.seed + 10_000)
+        eval_env = make_venv(cfg, cfg.eval_episodes if cfg.fast else 1, cfg.seed + 10_000)
         if cfg.normalize:  # EvalCallback copies the training statistics into it
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
         callbacks.append(
@@ -140,7 +185,10 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
             )
         )
     start = time.perf_counter()
-    previous = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # signal handlers can only be set in the main thread (a Ray Tune trial runs in another)
+    main_thread = threading.current_thread() is threading.main_thread()
+    signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()
+    previous = {sig: signal.signal(sig, _raise_interrupt) for sig in signals}
     interrupted = None
     try:
         left = cfg.total_timesteps - (model.num_timesteps if resume else 0)
@@ -185,17 +233,71 @@ def _save(model: Any, venv: Any, run_dir: Path) -> None:
             venv.save(str(tmp))
 
 
+def report(run_dir: Path, level: float = 0.9, window: int = 1000) -> dict[str, Any]:
+    """How fast a run learned: its training rate, and the training steps and wall time
+    at which the rolling delivery rate of its training episodes (``window`` episodes,
+    the stochastic policy) and of its periodic deterministic evaluations first reached
+    ``level`` (wall time from the Monitor log: seconds since the run started)."""
+    import csv
+
+    import numpy as np
+
+    from agents.plots import read_episodes
+
+    out: dict[str, Any] = {"run_dir": str(run_dir), "level": level, "window": window}
+    summary = run_dir / "summary.json"
+    if summary.is_file():
+        out.update({k: v for k, v in json.loads(summary.read_text()).items() if k != "run_dir"})
+    ep = read_episodes(run_dir)
+    monitor = sorted((run_dir / "monitor").glob("*.csv"))
+    wall = None
+    if len(monitor) == 1:  # one VecMonitor file: one row per episode, in the order of episodes.csv
+        with monitor[0].open() as f:
+            next(f)
+            wall = np.array([float(r["t"]) for r in csv.DictReader(f)])
+    out["training_episodes"] = len(ep["success"])
+    out["training_buckings"] = int(ep["bucking"].sum())
+    rolling = np.convolve(ep["success"], np.ones(window) / window, mode="valid") if len(ep["success"]) >= window else []
+    hit = np.flatnonzero(np.asarray(rolling) >= level)
+    first = None if not len(hit) else int(hit[0]) + window - 1  # the episode completing the window
+    out["training_success_reached_at_steps"] = None if first is None else int(ep["timesteps"][first])
+    out["training_success_reached_at_s"] = (
+        None if first is None or wall is None or len(wall) != len(ep["success"]) else round(float(wall[first]), 1)
+    )
+    out["final_training_success_rate"] = float(np.mean(ep["success"][-window:])) if len(ep["success"]) else None
+    evaluations = run_dir / "evaluations.npz"
+    if evaluations.is_file():
+        data = np.load(evaluations)
+        if "successes" in data and len(data["timesteps"]):
+            rate = data["successes"].mean(axis=1)
+            reached = np.flatnonzero(rate >= level)
+            out["eval_success_reached_at_steps"] = int(data["timesteps"][reached[0]]) if len(reached) else None
+            out["final_eval_success_rate"] = float(rate[-1])
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m agents.train", description=__doc__.split("\n\n")[0])
     what = parser.add_mutually_exclusive_group(required=True)
     what.add_argument("--config", type=Path, help="a YAML file in configs/train/")
     what.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue an interrupted run (its config.yaml)")
+    what.add_argument(
+        "--report",
+        type=Path,
+        metavar="RUN_DIR",
+        help="print how fast a finished run learned (its rate, when its delivery rate first reached 90%%) as JSON",
+    )
     parser.add_argument("--seed", type=int, help="overrides the config's seed")
     parser.add_argument("--timesteps", type=int, help="overrides the config's total_timesteps")
     parser.add_argument("--n-envs", type=int, help="overrides the config's n_envs")
     parser.add_argument("--out", type=Path, help="run directory (default runs/<config name>/seed<N>)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.report is not None:
+        if not (args.report / "episodes.csv").is_file():
+            parser.error(f"--report: {args.report} is not a run directory (no episodes.csv)")
+        print(json.dumps(report(args.report), indent=1))
+        return 0
     if args.resume is not None:
         if not (args.resume / "model.zip").is_file() or not (args.resume / "config.yaml").is_file():
             parser.error(f"--resume: {args.resume} is not a run directory (no model.zip and config.yaml)")

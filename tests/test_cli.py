@@ -181,3 +181,14 @@ def test_record_errors_are_one_line(capsys, tmp_path):
     assert main(["record", "--out", str(tmp_path / "x.png")]) == 2
     assert main(["record", "--policy", "greedy", "--out", str(tmp_path / "x.gif")]) == 2
     assert "--policy" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["record", "shield-eval"])
+def test_policy_help_lists_every_named_policy(command, capsys):
+    from crane_gym.cli import main
+    from crane_gym.experiments.policies import NAMES
+
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert all(name in text for name in NAMES)

@@ -1,15 +1,19 @@
 # python -m agents.evaluate --grid configs/eval/grid.yaml --out results
-# The comparison of results/evaluation.md: every agent (one model per training seed) and
-# baseline, shield off and on, on the same evaluation seeds.
+# The comparison of results/evaluation.md: every agent (one model per training seed,
+# evaluated on the pendulum it was trained on) and baseline, shield off and on, on the
+# same evaluation seeds, in three regimes (issue 14). Finished blocks are saved in
+# runs/eval_cache/grid/ and reused: `--only-pendulum single` and `--only-pendulum double`
+# can run in two processes, and a last call without it writes everything.
 agents:
-  PPO trained shielded: [results/models/ppo_residual_shield/seed0, results/models/ppo_residual_shield/seed1, results/models/ppo_residual_shield/seed2]
-  PPO trained unshielded: [results/models/ppo_residual/seed0, results/models/ppo_residual/seed1, results/models/ppo_residual/seed2]
-baselines: [zv-half, zv, bang-coast-bang, random]
-pendulum: single
-payload_mass: [0.5, 2.5]   # kg, the env's default range
-start_reserve_n: 50.0      # start poses inside the shield's safe set (46% of default starts are not)
-episodes: 200              # per cell and per training seed
+  PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
+baselines: [bang-coast-bang, zv, zv-half, zvd]
+pendulums: [single, double]
+regimes:
+  nominal: {payload_mass: [0.5, 2.5]}                # the env's default payloads and starts
+  heavy: {payload_mass: [1.5, 2.5]}                  # default starts
+  ood: {payload_mass: [2.5, 3.5], crane: configs/crane/lab_long_cable.yaml}   # heavier than trained, cable 20% longer
+episodes: 100              # per cell and per training seed
 seed: 200000               # clear of the training (0..) and shield (0.., 10000.., 100000..) seeds
 threshold_n: 50.0          # the calibrated buffer (results/shield/calibration.json)
-gifs: 2                    # seeds recorded (results/gifs), shield off and on: where gif_policy bucks unshielded first
-gif_policy: bang-coast-bang
+gifs: 2                    # seeds recorded (results/gifs), shield off and on, single nominal: where gif_policy bucks unshielded first
+gif_policy: PPO full action

@@ -1,13 +1,13 @@
-# python -m agents.evaluate --grid configs/eval/quick.yaml --out runs/quick
-# The README's main job: the committed seed-0 models and the ZV baseline, shield off and
-# on, 20 episodes each (a few minutes on 2 cores). results/evaluation.md is the full grid.
+# python -m agents.evaluate --grid configs/eval/quick.yaml --out runs/quick --cache none
+# The README's main job: the committed full-action PPO agent (seed 0) against the ZV
+# baseline, shield off and on, 20 episodes each, nominal regime (a few minutes on 2
+# cores). results/evaluation.md is the full grid.
 agents:
-  PPO trained shielded: [results/models/ppo_residual_shield/seed0]
-  PPO trained unshielded: [results/models/ppo_residual/seed0]
+  PPO full action: [results/models/ppo/seed0]
 baselines: [zv]
-pendulum: single
-payload_mass: [0.5, 2.5]
-start_reserve_n: 50.0
+pendulums: [single]
+regimes:
+  nominal: {payload_mass: [0.5, 2.5]}
 episodes: 20
 seed: 200000
 threshold_n: 50.0

@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         default="random",
-        help="random, aggressive, bang-coast-bang, zv, zv-half, or model:RUN_DIR|ZIP (a run directory of "
+        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (a run directory of "
         "agents.train or a saved PPO; loading unpickles it: trusted files only)",
     )
     p.add_argument(

@@ -65,7 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--policy",
         default="aggressive",
-        help="random, aggressive, bang-coast-bang, zv, zv-half, or model:RUN_DIR|ZIP (trusted files only)",
+        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
     )
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")

@@ -5,7 +5,7 @@
 |---|---|
 | ``random`` | uniform random actions, seeded with the episode's seed |
 | ``aggressive`` | :class:`crane_gym.policies.AggressivePolicy`: full acceleration, a stress test |
-| ``bang-coast-bang``, ``zv``, ``zv-half`` | the planners of :mod:`agents.baselines` |
+| ``bang-coast-bang``, ``zv``, ``zv-half``, ``zvd`` | the planners of :mod:`agents.baselines` |
 | ``model:PATH`` | a PPO model: a run directory of ``agents.train`` (or its ``model.zip``), played on the env it was trained on (pendulum, residual wrapper, ``VecNormalize`` statistics, from its ``config.yaml``); or a bare stable-baselines3 zip without a ``config.yaml`` beside it, played on the plain env |
 
 Loading a model unpickles it (the zip and ``vecnormalize.pkl``): load models only from
@@ -110,9 +110,10 @@ class AgentPolicy:
         return self.agent.model.predict(obs, deterministic=True)[0]
 
 
-def scripted(name: str, env: Any, seed: int) -> Any:
+def scripted(name: str, env: Any, seed: int, plan_crane: Any = None) -> Any:
     """A named policy (not a model) for ``env``; ``random`` draws from the action space
-    seeded with ``seed``."""
+    seeded with ``seed``; the planners plan for ``plan_crane`` (a ``CraneParams``; None:
+    the env's crane)."""
     if name == "random":
         env.action_space.seed(seed)
         return lambda obs: env.action_space.sample()
@@ -123,7 +124,7 @@ def scripted(name: str, env: Any, seed: int) -> Any:
     if name in BASELINES:
         from agents.baselines import make_baseline
 
-        return make_baseline(name, env)
+        return make_baseline(name, env, plan_crane=plan_crane)
     raise UserError(f"--policy: expected one of {', '.join(NAMES)}, got {name!r}")
 
 
@@ -133,18 +134,20 @@ def make(
     shield_n: float | None = None,
     env_kwargs: dict[str, Any] | None = None,
     seed: int = 0,
+    plan_crane: Any = None,
 ) -> tuple[Any, Any]:
     """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
     ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at
     ``shield_n`` newtons (None: not), and for a run directory the residual wrapper it was
-    trained with."""
+    trained with. The planners plan for ``plan_crane`` (None: the env's crane,
+    ``env_kwargs["crane"]``)."""
     from agents.envs import make_env
 
     check_policy(spec)
     kwargs = dict(env_kwargs or {})
     if not spec.startswith(MODEL):
         env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs)
-        return env, scripted(spec, env, seed)
+        return env, scripted(spec, env, seed, plan_crane)
     agent = load_agent(spec.removeprefix(MODEL))
     cfg = agent.config
     if cfg is None:

@@ -39,6 +39,10 @@ def test_committed_train_configs_load(path):
         ({"residual_actions": ["accel", "boost"]}, "residual_actions[1]"),
         ({"residual_actions": ["accel", "accel"]}, "residual_actions"),
         ({"reward_weights": {"speed": 1.0}}, "reward_weights.speed"),
+        ({"fast": 1}, "fast"),
+        ({"fast": True, "residual": "none", "shield": True}, "shield"),
+        ({"fast": True, "residual": "zv"}, "residual"),
+        ({"torch_threads": 0}, "torch_threads"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -173,14 +177,62 @@ def test_evaluation_is_deterministic_and_worker_independent(smoke_run):
     assert one == two
 
 
-def test_grid_writes_table_json_and_figures(smoke_run, tmp_path):
+def test_grid_writes_table_json_and_figures(smoke_run, tmp_path, monkeypatch):
     out, _ = smoke_run
-    cfg = evaluate.GridConfig(agents={"ppo": (str(out),)}, baselines=("zv",), episodes=1, seed=3, start_reserve_n=50.0)
-    data = {"command": "test", "commit": "x", "config": evaluate.asdict(cfg), "cells": evaluate.run_grid(cfg, 1, False)}
+    regimes = {"nominal": {"start_reserve_n": 50.0}, "ood": {"payload_mass": [2.5, 3.5], "crane": LONG_CABLE}}
+    cfg = evaluate.GridConfig(
+        agents={"ppo": (str(out),)}, baselines=("zv",), pendulums=("single", "double"), regimes=regimes, episodes=1
+    )
+    cache = tmp_path / "cache"
+    cells = evaluate.run_grid(cfg, 1, False, cache)
+    # the single-pendulum agent is evaluated on the single pendulum only; the baseline on both
+    assert list(cells) == ["single / nominal", "single / ood", "double / nominal", "double / ood"]
+    assert list(cells["single / nominal"]) == ["ppo", "zv"] and list(cells["double / ood"]) == ["zv"]
+    data = {"command": "test", "commit": "x", "config": evaluate.asdict(cfg), "cells": cells}
     written = evaluate.write_grid(cfg, data, tmp_path)
     assert all(p.is_file() and p.stat().st_size > 0 for p in written)
     text = (tmp_path / "evaluation.md").read_text()
     assert "| ppo | on |" in text and "| zv | off |" in text
+    assert "## double pendulum, ood: payload 2.5-3.5 kg, crane `configs/crane/lab_long_cable.yaml`" in text
+    # a second call with the same grid takes every block from the cache
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
+    assert evaluate.run_grid(cfg, 1, False, cache) == json.loads(json.dumps(cells))
+    # another grid does not reuse them; with only one pendulum the other's blocks are left out
+    other = evaluate.GridConfig(agents={}, baselines=("zv",), episodes=1, seed=4)
+    assert evaluate.run_grid(other, 1, False, cache, pendulums=("double",)) == {}
+
+
+LONG_CABLE = "configs/crane/lab_long_cable.yaml"
+
+
+def test_ood_regime_simulates_the_long_cable_and_plans_for_the_lab_crane():
+    job = evaluate.EpisodeJob("zv", None, "double", (2.5, 3.5), 0.0, 5, crane=LONG_CABLE)
+    env, policy = evaluate.build(job)
+    try:
+        assert env.unwrapped.params.l == pytest.approx(1.2) and env.unwrapped.params.l1 == pytest.approx(0.6)
+        assert policy.p.l == pytest.approx(1.0) and policy.p.is_double  # planned for the lab crane
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize(
+    ("regimes", "field"),
+    [
+        ({"a": {"payload_mass": [3, 1]}}, "regimes.a.payload_mass"),
+        ({"a": {"crane": "configs/crane/none.yaml"}}, "regimes.a.crane"),
+        ({"a": {"mass": [1, 2]}}, "regimes.a.mass"),
+        ({}, "regimes"),
+    ],
+)
+def test_grid_regimes_name_the_bad_field(regimes, field):
+    with pytest.raises(ConfigError) as err:
+        evaluate.GridConfig(agents={}, regimes=regimes)
+    assert err.value.field == field
+
+
+def test_committed_grids_load_their_fields():
+    for path in Path("configs/eval").glob("*.yaml"):
+        evaluate.GridConfig(**yaml.safe_load(path.read_text()))  # load_grid would also check the models
 
 
 @pytest.mark.parametrize(
@@ -265,3 +317,30 @@ def test_an_interrupted_run_is_loadable_and_resumes(tmp_path):
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["timesteps"] >= target and not (run / "interrupted.json").exists()
     assert len((run / "command.txt").read_text().splitlines()) == 2
+
+
+def test_full_action_training_on_the_fast_env_plays_in_pybullet(tmp_path):
+    """``fast: true``: PPO on the batched fast env; the run directory plays in the
+    PyBullet env (the same observation, no wrapper)."""
+    cfg = load_train_config("configs/train/ppo_full.yaml").replace(
+        total_timesteps=1024,
+        n_envs=16,
+        eval_freq=512,
+        eval_episodes=2,
+        checkpoint_freq=0,
+        ppo={"n_steps": 64, "batch_size": 256, "n_epochs": 1},
+    )
+    summary = train.train(cfg, tmp_path, "test", progress=False)
+    assert summary["timesteps"] == 1024
+    for name in ("model.zip", "vecnormalize.pkl", "episodes.csv", "evaluations.npz", "monitor/monitor.csv"):
+        assert (tmp_path / name).is_file(), name
+    rows = list(csv.DictReader((tmp_path / "episodes.csv").open()))
+    assert rows and {r["end"] for r in rows} <= {"delivered", "time_limit", "bucking"}
+    one = evaluate.evaluate(f"model:{tmp_path}", None, 1, 3, workers=1, progress=False)
+    assert one == evaluate.evaluate(f"model:{tmp_path}", None, 1, 3, workers=1, progress=False)
+    assert one[0].steps >= 1
+    report = train.report(tmp_path, level=0.0, window=1)  # level 0: reached at the first episode
+    assert report["training_episodes"] == len(rows)
+    assert report["training_success_reached_at_steps"] == int(rows[0]["timesteps"])
+    assert report["training_success_reached_at_s"] is not None and report["timesteps"] == 1024
+    assert train.report(tmp_path, level=1.01)["training_success_reached_at_steps"] is None

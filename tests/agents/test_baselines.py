@@ -56,11 +56,40 @@ def test_zv_cancels_the_residual_swing_that_bang_coast_bang_leaves():
     assert len(shaped) * DT == pytest.approx(len(raw) * DT + math.pi / w, abs=DT)  # half a period longer
 
 
+def test_zvd_has_zero_vibration_and_zero_slope_at_the_mode():
+    w = 3.0
+    times, amps = shaper([w], "zvd")
+    assert amps.sum() == pytest.approx(1.0)
+    assert times[-1] == pytest.approx(2.0 * math.pi / w)  # a full period
+    vib = np.sum(amps * np.exp(1j * w * times))
+    slope = np.sum(amps * 1j * times * np.exp(1j * w * times))  # d/dw of the vibration
+    assert abs(vib) < 1e-12 and abs(slope) < 1e-12
+    assert abs(np.sum(0.5 * 1j * np.array([0.0, math.pi / w]) * np.exp(1j * w * np.array([0.0, math.pi / w])))) > 0.1
+
+
+def test_zvd_tolerates_a_longer_cable_better_than_zv():
+    # planned for a 1 m cable, run on a 1.2 m one: the mode is sqrt(1 / 1.2) as fast
+    w_plan, w_true = math.sqrt(9.81), math.sqrt(9.81 / 1.2)
+    raw = profile(5.0, 2.0, 3.0, DT, *NO_SHAPER)
+    zv = profile(5.0, 2.0, 3.0, DT, *shaper([w_plan], "zv"))
+    zvd = profile(5.0, 2.0, 3.0, DT, *shaper([w_plan], "zvd"))
+    assert _residual_swing(zvd, w_true) < 0.5 * _residual_swing(zv, w_true) < _residual_swing(raw, w_true)
+
+
+def test_unknown_shaper_is_rejected():
+    with pytest.raises(ValueError, match="shaper"):
+        shaper([1.0], "zvdd")
+
+
 def test_two_mode_shaper_cancels_both_modes():
     ws = [2.5, 7.0]
     times, amps = shaper(ws)
     assert amps.sum() == pytest.approx(1.0)
     for w in ws:  # the shaper's vibration at each mode frequency vanishes
+        assert abs(np.sum(amps * np.exp(1j * w * times))) < 1e-12
+    times, amps = shaper(ws, "zvd")
+    assert len(times) == 9 and amps.sum() == pytest.approx(1.0)
+    for w in ws:
         assert abs(np.sum(amps * np.exp(1j * w * times))) < 1e-12
 
 
@@ -72,7 +101,7 @@ def _tip_to_target(env) -> float:
     return math.hypot(tip[0] - base.task.target[0], tip[1] - base.task.target[1])
 
 
-@pytest.mark.parametrize("name", ["bang-coast-bang", "zv"])
+@pytest.mark.parametrize("name", ["bang-coast-bang", "zv", "zvd"])
 @pytest.mark.parametrize("seed", [3, 11, 42])
 def test_planned_manoeuvre_puts_the_boom_tip_over_the_target(name, seed):
     env = gymnasium.make("MobileBoomCrane-v0")
