@@ -2,16 +2,23 @@
 
 One policy, one arm:
 
-    python -m agents.evaluate --model results/models/ppo_residual_shield/seed0 --shield on --episodes 200 --seed 200000 --json
-    python -m agents.evaluate --policy zv --shield off --episodes 200 --seed 200000 --json
+    python -m agents.evaluate --model results/models/ppo/seed0 --shield on --episodes 200 --seed 200000 --json
+    python -m agents.evaluate --policy zvd --shield off --episodes 200 --seed 200000 --json
 
 prints the summary of :func:`crane_gym.experiments.rollout.summarize` (``{"episodes": n,
 "successes": n, "buckings": n, "mean_time_s": x, ...}``) with the per-episode ``records``. The
-whole comparison (every agent and baseline, shield off and on, the same seeds):
+whole comparison (every agent and baseline, shield off and on, the same seeds, for each
+pendulum and regime of the grid: payload masses, the simulated crane, start filter):
 
-    python -m agents.evaluate --grid configs/eval/grid.yaml --out results
+    python -m agents.evaluate --grid configs/eval/grid.yaml --out results [--only-pendulum single]
+    python -m agents.evaluate --render results/evaluation.json --out results
 
-writes ``evaluation.json``, ``evaluation.md`` and the figures (``agents.plots``).
+writes ``evaluation.json``, ``evaluation.md`` and the figures (``agents.plots``;
+``--render`` rewrites the tables and figures of a result without running it); each
+finished block (pendulum and regime) is also saved in ``runs/eval_cache/<grid name>/``
+and reused by the next call of the same grid (its config; ``block_commits`` in the JSON
+says which commit ran each block), so an interrupted grid resumes and blocks run by
+separate processes (``--only-pendulum``, ``--only-regime``) come together.
 ``--model`` takes a run directory of ``agents.train`` (or its ``model.zip``), loaded as
 ``--policy model:DIR`` is everywhere (:mod:`crane_gym.experiments.policies`). Loading a
 model unpickles it: only load models from sources you trust.
@@ -255,15 +262,17 @@ def run_grid(
     progress: bool = True,
     cache: Path | None = None,
     pendulums: tuple[str, ...] | None = None,
+    regimes: tuple[str, ...] | None = None,
+    commits: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """Every block (pendulum and regime) and cell: for the agents, each training seed on
     the same evaluation seeds (summaries per seed, their spread, and all episodes
     pooled). Returns ``{block key: {label: cell}}``. With ``cache``, each finished block
     is saved there (``<pendulum>_<regime>.json``, with the grid config and the commit)
-    and reused by a later call with the same config at the same commit (uncommitted
-    edits are not told apart): an interrupted grid resumes, and blocks run in separate
-    processes come together. ``pendulums`` runs only those pendulums' blocks
-    (the others: from the cache, or left out)."""
+    and reused by a later call with the same grid config: an interrupted grid resumes,
+    and blocks run in separate processes come together; ``commits`` (if given) gets
+    the commit each block was run at. ``pendulums`` and ``regimes`` run only those
+    blocks (the others: from the cache, or left out)."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
     blocks: dict[str, Any] = {}
@@ -271,10 +280,12 @@ def run_grid(
         saved = None if cache is None else cache / f"{pendulum}_{name}.json"
         if saved is not None and saved.is_file():
             data = json.loads(saved.read_text())
-            if data.get("config") == config and data.get("commit") == commit():
+            if data.get("config") == config:
                 blocks[key] = data["cells"]
+                if commits is not None:
+                    commits[key] = data.get("commit", "unknown")
                 continue
-        if pendulums is not None and pendulum not in pendulums:
+        if (pendulums is not None and pendulum not in pendulums) or (regimes is not None and name not in regimes):
             continue
         regime = cfg.regimes[name]
         policies: dict[str, tuple[str, ...]] = {
@@ -318,6 +329,8 @@ def run_grid(
             cell["shield_time_cost"] = paired_times(off, on, by_model_and_seed)
             cells[label] = cell
         blocks[key] = cells
+        if commits is not None:
+            commits[key] = commit()
         if saved is not None:
             saved.parent.mkdir(parents=True, exist_ok=True)
             write_text(saved, json.dumps({"config": config, "commit": commit(), "cells": cells}) + "\n")
@@ -356,6 +369,9 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         "and model; a PPO row pools one model per training seed, in brackets the range over the seeds), shield "
         f"buffer {cfg['threshold_n']:g} N.",
     ]
+    others = {k: c for k, c in data.get("block_commits", {}).items() if c != data["commit"]}
+    if others:
+        lines[0] += " Blocks taken from the cache ran at: " + ", ".join(f"{k} `{c}`" for k, c in others.items()) + "."
     for key, cells in data["cells"].items():
         pendulum, name = key.split(" / ")
         regime = Regime(**{**cfg["regimes"][name], "payload_mass": tuple(cfg["regimes"][name]["payload_mass"])})
@@ -445,21 +461,47 @@ def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
     return paths
 
 
-def write_grid(cfg: GridConfig, data: dict[str, Any], out_dir: Path) -> list[Path]:
-    """``evaluation.json``, ``evaluation.md`` and the figures in ``out_dir``."""
+def overview(data: dict[str, Any]) -> str:
+    """One Markdown table of every block: per policy and shield arm, delivered, bucked
+    and mean delivery time in each block (pendulum / regime)."""
+    blocks = data["cells"]
+    labels = list(dict.fromkeys(label for cells in blocks.values() for label in cells))
+    lines = [
+        "| policy | shield | " + " | ".join(blocks) + " |",
+        "|---|---|" + "---|" * len(blocks),
+    ]
+    for label in labels:
+        for arm in ("off", "on"):
+            row = []
+            for cells in blocks.values():
+                s = cells.get(label, {}).get(arm)
+                row.append(
+                    "-" if s is None else f"{_pct(s['success_rate'])} / {s['buckings']} / {_sec(s['mean_time_s'])} s"
+                )
+            lines.append(f"| {label} | {arm} | " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_grid(data: dict[str, Any], out_dir: Path, json_too: bool = True) -> list[Path]:
+    """``evaluation.json`` (unless ``json_too`` is False: the tables and figures of an
+    existing result), ``evaluation.md`` and the figures in ``out_dir``."""
     from agents import plots
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    write_text(out_dir / "evaluation.json", json.dumps(data, indent=1) + "\n")
-    write_text(out_dir / "evaluation.md", table(data))
+    if json_too:
+        write_text(out_dir / "evaluation.json", json.dumps(data, indent=1) + "\n")
+    head, rest = table(data).split("\n", 1)
+    summary = "Each cell: delivered / bucked (episodes) / mean delivery time.\n\n" + overview(data)
+    write_text(out_dir / "evaluation.md", f"{head}\n\n{summary}{rest}")
     figures = out_dir / "figures"
     figures.mkdir(exist_ok=True)
     written = [out_dir / "evaluation.json", out_dir / "evaluation.md"]
     written.append(plots.outcome_bars(data, figures / "outcomes.png"))
     written.append(plots.delivery_times(data, figures / "delivery_times.png"))
     written.append(plots.margin_histograms(data, figures / "min_margins.png"))
-    runs = {label: [Path(d) for d in dirs] for label, dirs in cfg.agents.items()}
-    written.append(plots.learning_curves(runs, figures / "learning_curves.png", data["command"]))
+    runs = {label: [Path(d) for d in dirs] for label, dirs in data["config"]["agents"].items()}
+    if runs:
+        written.append(plots.learning_curves(runs, figures / "learning_curves.png", data["command"]))
     return written
 
 
@@ -476,6 +518,12 @@ def main(argv: list[str] | None = None) -> int:
     what.add_argument("--model", help="a run directory of agents.train (or its model.zip)")
     what.add_argument("--policy", choices=POLICIES, help="a baseline instead of a model")
     what.add_argument("--grid", type=Path, help="a YAML grid (configs/eval/): every cell, written to --out")
+    what.add_argument(
+        "--render",
+        type=Path,
+        metavar="EVALUATION_JSON",
+        help="rewrite the tables and figures of a grid result in --out",
+    )
     parser.add_argument("--shield", type=_on_off, default=False, help="on or off (default off)")
     parser.add_argument("--threshold", type=float, default=DEFAULT_THRESHOLD_N, help="the shield's buffer [N]")
     parser.add_argument("--episodes", type=int, default=200)
@@ -502,16 +550,39 @@ def main(argv: list[str] | None = None) -> int:
         action="append",
         help="--grid: run only this pendulum's blocks (repeatable); the rest come from the cache or are left out",
     )
+    parser.add_argument(
+        "--only-regime",
+        action="append",
+        metavar="NAME",
+        help="--grid: run only this regime's blocks (repeatable), as --only-pendulum",
+    )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     progress = not args.no_progress
     command = shlex.join(["python", "-m", "agents.evaluate", *(argv if argv is not None else sys.argv[1:])])
     try:
+        if args.render is not None:
+            try:
+                data = json.loads(args.render.read_text())
+            except (OSError, ValueError) as exc:
+                raise UserError(f"--render: cannot read {args.render} as JSON ({exc})") from exc
+            if not isinstance(data, dict) or not {"command", "commit", "config", "cells"} <= set(data):
+                raise UserError(f"--render: {args.render} is not an evaluation.json of --grid")
+            for path in write_grid(data, args.out, json_too=False):
+                print(f"wrote {path}", file=sys.stderr)
+            print(overview(data))
+            return 0
         if args.grid is not None:
             cfg = load_grid(args.grid)
             cache = args.cache or Path("runs") / "eval_cache" / args.grid.stem
             only = tuple(args.only_pendulum) if args.only_pendulum else None
-            cells = run_grid(cfg, args.workers, progress, None if str(cache) == "none" else cache, only)
+            for name in args.only_regime or ():
+                if name not in cfg.regimes:
+                    raise UserError(f"--only-regime: expected one of {', '.join(cfg.regimes)}, got {name!r}")
+            regimes = tuple(args.only_regime) if args.only_regime else None
+            commits: dict[str, str] = {}
+            cache_dir = None if str(cache) == "none" else cache
+            cells = run_grid(cfg, args.workers, progress, cache_dir, only, regimes, commits)
             missing = [key for key, _, _ in cfg.blocks() if key not in cells]
             if missing:
                 print(
@@ -519,9 +590,16 @@ def main(argv: list[str] | None = None) -> int:
                 )
             if not cells:
                 return 1
-            data = {"command": command, "commit": commit(), "config": asdict(cfg), "missing": missing, "cells": cells}
+            data = {
+                "command": command,
+                "commit": commit(),
+                "block_commits": commits,  # where blocks came from the cache: the commit each ran at
+                "config": asdict(cfg),
+                "missing": missing,
+                "cells": cells,
+            }
             gifs = record_gifs(cfg, gif_seeds(cfg, next(iter(cells.values()))), args.out / "gifs")
-            for path in [*write_grid(cfg, data, args.out), *gifs]:
+            for path in [*write_grid(data, args.out), *gifs]:
                 print(f"wrote {path}", file=sys.stderr)
             print(table(data))
             return 0

@@ -189,10 +189,16 @@ def test_grid_writes_table_json_and_figures(smoke_run, tmp_path, monkeypatch):
     assert list(cells) == ["single / nominal", "single / ood", "double / nominal", "double / ood"]
     assert list(cells["single / nominal"]) == ["ppo", "zv"] and list(cells["double / ood"]) == ["zv"]
     data = {"command": "test", "commit": "x", "config": evaluate.asdict(cfg), "cells": cells}
-    written = evaluate.write_grid(cfg, data, tmp_path)
+    written = evaluate.write_grid(data, tmp_path)
     assert all(p.is_file() and p.stat().st_size > 0 for p in written)
     text = (tmp_path / "evaluation.md").read_text()
     assert "| ppo | on |" in text and "| zv | off |" in text
+    assert "| policy | shield | single / nominal | single / ood | double / nominal | double / ood |" in text
+    # --render rewrites the tables and figures from the JSON alone
+    (tmp_path / "evaluation.md").unlink()
+    argv = ["--render", str(tmp_path / "evaluation.json"), "--out", str(tmp_path)]
+    assert evaluate.main(argv) == 0
+    assert (tmp_path / "evaluation.md").read_text() == text
     assert "## double pendulum, ood: payload 2.5-3.5 kg, crane `configs/crane/lab_long_cable.yaml`" in text
     # a second call with the same grid takes every block from the cache
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
@@ -244,6 +250,8 @@ def test_committed_grids_load_their_fields():
         ["--policy", "zv", "--episodes", "0"],
         ["--policy", "zv", "--payload-mass", "2", "1"],
         ["--policy", "zv", "--threshold", "nan"],
+        ["--render", "/nonexistent.json"],
+        ["--render", "pyproject.toml"],
     ],
 )
 def test_evaluate_cli_rejects_bad_input(argv, capsys):
