@@ -25,8 +25,9 @@ load chart, in the shield's terms.
 :class:`ZeroVibration` convolves every planned acceleration with a ZV shaper
 (impulses 1/2, 1/2 half a period apart) or, ``zvd``, a ZVD shaper (1/4, 1/2, 1/4, a
 period in all: zero residual swing and zero sensitivity to the mode's frequency, so a
-cable longer than planned leaves little swing) per pendulum mode: omega = sqrt(g/l) for the
-single pendulum, both modes of [4.1]-[4.2] for the double (the shapers convolved).
+cable longer than planned leaves little swing) per pendulum mode: omega = sqrt(g/l)
+for the single pendulum, both modes of [4.1]-[4.2] for the double (the shapers
+convolved).
 The standard anti-sway practice: the same moves end with (nearly) no residual swing,
 at the price of half a period per shaped mode. ``zv-half`` is ZV at half of every
 acceleration and speed limit: the stability shield's backup brakes at half the limits
@@ -138,8 +139,9 @@ def _wrap(a: float) -> float:
 
 class PointAndDrive:
     """The planned manoeuvre and the settle phase (module docstring); ``shaped``
-    selects input shaping by ``shaping`` (a key of ``SHAPERS``). Call :meth:`reset` at each episode start (the plan is
-    made on the first call after it), then call it with observations."""
+    selects input shaping by ``shaping`` (a key of ``SHAPERS``). Call :meth:`reset` at
+    each episode start (the plan is made on the first call after it), then call it with
+    observations."""
 
     def __init__(
         self,

@@ -256,6 +256,15 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
     return {"mean": float(np.mean(values)), "std": float(np.std(values)), "min": min(values), "max": max(values)}
 
 
+def _block_key(config: Any, pendulum: str, regime: str) -> Any:
+    """What a block's cells depend on: the policies, the seeds, the shield's buffer, its
+    pendulum and its regime (not the other blocks, nor the GIFs)."""
+    if not isinstance(config, dict) or regime not in config.get("regimes", {}):
+        return None
+    keep = ("agents", "baselines", "episodes", "seed", "threshold_n")
+    return {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
+
+
 def run_grid(
     cfg: GridConfig,
     workers: int = 2,
@@ -269,7 +278,8 @@ def run_grid(
     the same evaluation seeds (summaries per seed, their spread, and all episodes
     pooled). Returns ``{block key: {label: cell}}``. With ``cache``, each finished block
     is saved there (``<pendulum>_<regime>.json``, with the grid config and the commit)
-    and reused by a later call with the same grid config: an interrupted grid resumes,
+    and reused by a later call whose grid has the same policies, seeds, buffer and that
+    block's regime (other blocks may differ): an interrupted grid resumes,
     and blocks run in separate processes come together; ``commits`` (if given) gets
     the commit each block was run at. ``pendulums`` and ``regimes`` run only those
     blocks (the others: from the cache, or left out)."""
@@ -280,7 +290,7 @@ def run_grid(
         saved = None if cache is None else cache / f"{pendulum}_{name}.json"
         if saved is not None and saved.is_file():
             data = json.loads(saved.read_text())
-            if data.get("config") == config:
+            if _block_key(data.get("config"), pendulum, name) == _block_key(config, pendulum, name):
                 blocks[key] = data["cells"]
                 if commits is not None:
                     commits[key] = data.get("commit", "unknown")

@@ -11,8 +11,8 @@ trial. Each trial runs :func:`agents.train.train` into its own run directory,
 rates to Tune. ``sweep.json`` in ``OUT`` lists every trial: its changes, run directory,
 timesteps, wall time and rates. Ray runs locally by default (``num_cpus`` of the
 config); ``--address`` joins a running cluster (``ray start --head`` on one machine,
-``ray start --address HEAD:6379`` on the others; the run directories must then lie on
-storage every node sees). Requires the ``sweep`` extra (``pip install -e ".[sweep]"``).
+``ray start --address HEAD:6379`` on the others; every node needs the project installed
+as here, and the run directories must lie on storage every node sees). Requires the ``sweep`` extra (``pip install -e ".[sweep]"``).
 """
 
 from __future__ import annotations

@@ -203,7 +203,12 @@ def test_grid_writes_table_json_and_figures(smoke_run, tmp_path, monkeypatch):
     # a second call with the same grid takes every block from the cache
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
     assert evaluate.run_grid(cfg, 1, False, cache) == json.loads(json.dumps(cells))
-    # another grid does not reuse them; with only one pendulum the other's blocks are left out
+    # a grid that adds a regime reuses the blocks it shares (and runs none here)
+    more = evaluate.GridConfig(
+        agents=cfg.agents, baselines=("zv",), pendulums=cfg.pendulums, regimes={**regimes, "heavy": {}}, episodes=1
+    )
+    assert list(evaluate.run_grid(more, 1, False, cache, pendulums=())) == list(cells)
+    # other seeds do not reuse them; with only one pendulum the other's blocks are left out
     other = evaluate.GridConfig(agents={}, baselines=("zv",), episodes=1, seed=4)
     assert evaluate.run_grid(other, 1, False, cache, pendulums=("double",)) == {}
 
