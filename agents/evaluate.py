@@ -485,9 +485,11 @@ def overview(data: dict[str, Any]) -> str:
             row = []
             for cells in blocks.values():
                 s = cells.get(label, {}).get(arm)
-                row.append(
-                    "-" if s is None else f"{_pct(s['success_rate'])} / {s['buckings']} / {_sec(s['mean_time_s'])} s"
-                )
+                if s is None:
+                    row.append("-")
+                    continue
+                time = "-" if s["mean_time_s"] is None else f"{s['mean_time_s']:.2f} s"
+                row.append(f"{_pct(s['success_rate'])} / {s['buckings']} / {time}")
             lines.append(f"| {label} | {arm} | " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
