@@ -142,14 +142,19 @@ class Regime:
             raise ConfigError("start_reserve_n", f"must not be negative, got {reserve}")
         object.__setattr__(self, "start_reserve_n", reserve)
 
-    def describe(self) -> str:
-        text = f"payload {self.payload_mass[0]:g}-{self.payload_mass[1]:g} kg"
-        text += f", crane `{self.crane}`" if self.crane else ", the lab crane"
-        return text + (
-            f", start poses with a static holding-load reserve >= {self.start_reserve_n:g} N"
-            if self.start_reserve_n
-            else ", the env's default starts"
-        )
+
+def describe_regime(regime: dict[str, Any]) -> str:
+    """A regime of a grid result's config (``asdict(Regime)``) in words; no file is read,
+    so a result renders where its crane YAML is absent."""
+    lo, hi = regime["payload_mass"]
+    text = f"payload {lo:g}-{hi:g} kg"
+    text += f", crane `{regime['crane']}`" if regime.get("crane") else ", the lab crane"
+    reserve = regime.get("start_reserve_n", 0.0)
+    return text + (
+        f", start poses with a static holding-load reserve >= {reserve:g} N"
+        if reserve
+        else ", the env's default starts"
+    )
 
 
 @dataclass(frozen=True)
@@ -224,7 +229,7 @@ class GridConfig:
         """The EpisodeJob policy of a label: the first model of an agent, or a baseline."""
         return f"model:{self.agents[label][0]}" if label in self.agents else label
 
-    def blocks(self) -> list[tuple[str, str, Regime]]:
+    def blocks(self) -> list[tuple[str, str, str]]:
         """(key, pendulum, regime name) of every block of cells, pendulum-major."""
         return [(f"{p} / {r}", p, r) for p in self.pendulums for r in self.regimes]
 
@@ -285,6 +290,7 @@ def run_grid(
     blocks (the others: from the cache, or left out)."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
+    here = commit()
     blocks: dict[str, Any] = {}
     for key, pendulum, name in cfg.blocks():
         saved = None if cache is None else cache / f"{pendulum}_{name}.json"
@@ -340,10 +346,10 @@ def run_grid(
             cells[label] = cell
         blocks[key] = cells
         if commits is not None:
-            commits[key] = commit()
+            commits[key] = here
         if saved is not None:
             saved.parent.mkdir(parents=True, exist_ok=True)
-            write_text(saved, json.dumps({"config": config, "commit": commit(), "cells": cells}) + "\n")
+            write_text(saved, json.dumps({"config": config, "commit": here, "cells": cells}) + "\n")
     return blocks
 
 
@@ -384,10 +390,9 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         lines[0] += " Blocks taken from the cache ran at: " + ", ".join(f"{k} `{c}`" for k, c in others.items()) + "."
     for key, cells in data["cells"].items():
         pendulum, name = key.split(" / ")
-        regime = Regime(**{**cfg["regimes"][name], "payload_mass": tuple(cfg["regimes"][name]["payload_mass"])})
         lines += [
             "",
-            f"## {pendulum} pendulum, {name}: {regime.describe()}",
+            f"## {pendulum} pendulum, {name}: {describe_regime(cfg['regimes'][name])}",
             "",
             "| policy | shield | episodes | success | bucking | mean time [s] | median time [s] "
             f"| time vs {reference} off, same seeds [s] | return | lowest margin p5 / median [deg] "
