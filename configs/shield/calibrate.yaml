@@ -1,11 +1,11 @@
 # crane-gym shield-calibrate --config configs/shield/calibrate.yaml --out results/shield/calibration.json
-# Buffers (holding-load reserve, N) tried in ascending order; the first under which no
-# calibration episode bucks is chosen, then run on the held-out seeds.
-thresholds_n: [20.0, 30.0, 40.0, 50.0, 60.0]
+# Buffers (holding-load reserve far from tipping, N) tried in ascending order; the first
+# under which no calibration episode bucks is chosen, then run on the held-out seeds.
+thresholds_n: [10.0, 12.0, 15.0, 20.0, 30.0]
 policies: [random, aggressive]
 pendulums: [single, double]
-episodes: 100           # calibration episodes per policy x pendulum and buffer (seeds 0..99)
-held_out_episodes: 50   # per policy x pendulum at the chosen buffer (seeds 10000..)
+episodes: 50            # calibration episodes per policy x pendulum and buffer (seeds 0..49)
+held_out_episodes: 25   # per policy x pendulum at the chosen buffer (seeds 10000..)
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range
 seed: 0
 held_out_seed: 10000

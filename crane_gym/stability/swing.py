@@ -71,16 +71,21 @@ def swing_components(angle: Any, ex: Any, ey: Any) -> tuple[Any, Any]:
     return phi, theta
 
 
-def double_pendulum_modes(l1: float, l2: float, m1: float, m2: float, g: float) -> tuple[np.ndarray, np.ndarray]:
+def double_pendulum_modes(l1: float, l2: float, m1: float, m2: Any, g: float) -> tuple[np.ndarray, np.ndarray]:
     """Natural frequencies [rad/s] (ascending) and mode shapes (columns: phi1, phi2 with
     phi2 relative to the upper segment) of the linearized double pendulum [4.1]-[4.2]:
     (phi1, phi2)'' = -K (phi1, phi2) with
-    K = [[g/l1, -(g/l1)(m2/m1)], [-g/l1, g/l2 + (g/l1)(m2/m1) + (g/l2)(m2/m1)]]."""
-    mu = m2 / m1
-    k = np.array([[g / l1, -(g / l1) * mu], [-g / l1, g / l2 + (g / l1) * mu + (g / l2) * mu]])
+    K = [[g/l1, -(g/l1)(m2/m1)], [-g/l1, g/l2 + (g/l1)(m2/m1) + (g/l2)(m2/m1)]].
+    A float ``m2`` gives shapes (2,) and (2, 2); an array of payloads (N,) gives (N, 2)
+    and (N, 2, 2), one eigenproblem each."""
+    mu = np.asarray(m2, dtype=float) / m1
+    k = np.empty((*mu.shape, 2, 2))
+    k[..., 0, 0], k[..., 0, 1] = g / l1, -(g / l1) * mu
+    k[..., 1, 0], k[..., 1, 1] = -g / l1, g / l2 + (g / l1) * mu + (g / l2) * mu
     w2, shapes = np.linalg.eig(k)
-    order = np.argsort(w2.real)
-    return np.sqrt(w2.real[order]), shapes.real[:, order]
+    order = np.argsort(w2.real, axis=-1)
+    w2 = np.take_along_axis(w2.real, order, axis=-1)
+    return np.sqrt(w2), np.take_along_axis(shapes.real, order[..., None, :], axis=-1)
 
 
 def bang_coast_bang_timed_swing(accel: Any, t_accel: Any, l: float, g: float) -> Any:

@@ -1,57 +1,75 @@
 """Stability shield: the analytic stability model as a predictive safety filter.
 
 For a proposed action the filter predicts how close the crane comes to tipping if it
-executes the action for one control step and then brakes to rest (the *backup*), and
-substitutes the nearest predicted-safe action when that is too close. Accepting only
-actions after which the backup stays safe is what keeps the crane *recoverable*: speed
-that cannot be braked without tipping, or a swing that braking would make dangerous, is
-refused before it is reached, and the backup of the last accepted action is always there
-to fall back on.
+executes the action for one control step and then falls back on a *backup* that brakes
+it to rest, and substitutes the nearest certified action when that is too close.
+Accepting only actions after which some backup stays safe is what keeps the crane
+*recoverable*: speed that cannot be braked without tipping, or a swing that braking would
+make dangerous, is refused before it is reached, and the certified backup of the last
+accepted action is always there to fall back on (gatekeeper-style: it is *replayed*
+when no new plan certifies).
 
 **What "too close" means.** The force-angle measure's holding moment about each support
 edge (the numerator of theta_i, ``stability/margin.py``) over the edge's span is the load
 the wheels away from that edge carry (``StabilityModel.holding_loads``; checked against
-the simulated tyre forces at rest in ``tests/wrappers/test_shield.py``). An action is
-safe when its predicted worst *holding-load reserve* is at least ``threshold_n``. The
-reserve and not the angle: what the prediction leaves out (the tyre springs' dynamic
-response, the bodies' rotational inertia) moves wheel loads by newtons, and the same
-newtons are a few degrees of margin with the centre of mass high and many with it low,
-so no angle buffer fits all poses (results/shield/README.md). The worst force-angle
-margin is reported alongside, in degrees.
+the simulated tyre forces at rest in ``tests/wrappers/test_shield.py``). A plan is
+certified when its predicted worst *holding-load reserve* stays at or above the level
 
-The prediction, from the current state, for every candidate action at once:
+    L = min(threshold_n, max(FLOOR_N, R_rest - recovery_drop_n))
 
-* **Driven motion** (``_rollout``): the action's accelerations for one step, then base,
-  slew and luff decelerating toward rest at ``BRAKING`` of their limits, steering held,
-  sampled every ``STRIDE`` control steps until all are at rest and one slow swing period
-  longer (the swing left rings on; undamped here). D'Alembert accelerations of cart, boom
-  and boom tip from the rigid-body kinematics of ``dynamics.drive``.
-* **Kick**: the step's first instant, with the change of commanded acceleration from the
-  last physics step amplified by the overshoot of the crane's heave mode on its tyre
-  springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the four
-  springs together. Known gap: on three wheels (one lifted) the cart's pitch and roll
-  couple, and a step can first move a wheel load the other way; the buffer absorbs this
-  (both measured in results/shield/README.md).
+with R_rest the reserve of the current pose at rest (payload hanging still). Far from
+tipping this is the buffer ``threshold_n``; in a pose whose reserve at rest is below
+the buffer (half the env's heavy-payload starts), a plan may lower the reserve by at most
+``recovery_drop_n`` below that pose's own: a barrier-style condition under which a crane
+at rest is never refused (the zero action keeps R_rest exactly), gentle motion is allowed
+and motion that would dig deeper toward tipping is not. The reserve and not the angle:
+what the prediction leaves out (the tyre springs' dynamic response, the bodies'
+rotational inertia) moves wheel loads by newtons, and the same newtons are a few degrees
+of margin with the centre of mass high and many with it low (results/shield/README.md).
+The worst force-angle margin is reported alongside, in degrees.
+
+The prediction, from a :class:`ShieldState` (one crane or a batch, each with its own
+candidates and backups, all in one set of numpy calls):
+
+* **Driven motion** (``_rollout``): the action's accelerations for one step, then the
+  backup: base, slew and luff decelerating toward rest at a fraction of their limits
+  (``BACKUPS``: half and full), steering held, sampled every ``STRIDE`` control steps
+  until all are at rest and one slow swing period longer (the swing left rings on;
+  undamped here). D'Alembert accelerations of cart, boom and boom tip from the
+  rigid-body kinematics of ``dynamics.drive``.
+* **Kicks**: at the step's first instant and at the switch to the backup, the change of
+  commanded acceleration is amplified by the overshoot of the crane's heave mode on its
+  tyre springs, exp(-zeta pi / sqrt(1 - zeta^2)) with zeta = c / (2 sqrt(k M)) for the
+  four springs together.
 * **Swing** (``_swing``): the linearized pendulum, single or double ([4.1]-[4.2], the
-  double's two modes rather than the doc's one-line approximation), driven by the tip
-  acceleration held over each interval and solved exactly mode by mode from the current
-  swing angles and rates (checked against Runge-Kutta in the tests).
-* **Cable force**: the cable masses pull along their segments with the tensions of
-  ``stability/cable.py`` (centripetal terms from the predicted rates): a swinging payload
-  presses hardest as it passes the bottom, which a quasi-static box of swing angles
-  misses.
-* **Small-swing envelope**: a predicted swing beyond ``SWING_MAX`` is unsafe however
-  good the loads look, as the linear pendulum is not trusted there (without it the
-  aggressive policy winds the payload up far beyond it).
+  double's two modes, per payload), driven by the tip acceleration held over each
+  interval and solved exactly mode by mode from the current swing angles and rates
+  (checked against Runge-Kutta in the tests). The cable masses pull along their
+  segments with the tensions of ``stability/cable.py`` (centripetal terms from the
+  predicted rates).
+* **Any swing** (``_cone_reserves``): where the predicted swing exceeds ``SWING_MAX``
+  (the linear pendulum is not trusted there), the payload's pull is bounded instead: a
+  pendulum of amplitude A pulls the tip along its cable, inside the cone of half-angle A
+  about the vertical, with at most m (3 - 2 cos A) (g + |a_tip|) (m g (3 - 2 cos A) at a
+  pivot at rest: the tension at the bottom of a swing of amplitude A), A taken from the
+  energy of the linear prediction's largest swing, 1 - cos A = A_lin^2 / 2; the worst
+  direction in the cone per support edge is closed form. A light payload swinging wide
+  pulls little and is left alone; a heavy one is judged by the bound. (Double pendulum:
+  hook and payload together as one pendulum on the upper segment, a bound that leaves
+  out the lower segment's whip.)
 
 The buffer covers what remains: ``crane-gym shield-calibrate`` picks the smallest with no
 bucking on calibration seeds and checks it on held-out seeds (``results/shield/``).
 
-Candidate search (only when the proposed action is unsafe), each stage one numpy call:
-the proposed action and the braking action, each scaled toward zero; if none of these
-is safe, also a grid of 3^4 actions. The nearest safe candidate (Euclidean, normalized
-actions) is executed; if none is, among the most stable ones (within
-``FALLBACK_TIE_N``) the one nearest to braking, with ``infeasible`` set.
+Candidates, each predicted under every backup in one batch: the proposed action, it
+scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at full
+limits, and the zero action. The proposal passes unchanged when some backup certifies
+it; else the nearest certified candidate (Euclidean, normalized actions) is executed;
+else the backup of the last certified plan is replayed (``replay``); only when there is
+none either (the first step, or after an uncertified step) is the most stable
+candidate executed (among those within ``FALLBACK_TIE_N`` of it, the one nearest to
+full braking) with ``infeasible`` set. Which backup certified the executed plan and
+when it takes over (``switch_time_s``: one control step, 0 for a replay) are reported.
 
 Which action a learner sees: stable-baselines3 stores the action its policy proposed
 (the wrapper sits inside the env), so PPO learns as if its action had been executed
@@ -63,7 +81,6 @@ why it matters).
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import asdict, dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -72,6 +89,7 @@ import gymnasium as gym
 import numpy as np
 
 from crane_gym.dynamics.drive import Drive, boom_point_motion, point_acceleration
+from crane_gym.dynamics.model import far_wheel_reserves
 from crane_gym.envs.common import ActionLimits
 from crane_gym.errors import UserError
 from crane_gym.params import CraneParams
@@ -81,24 +99,86 @@ from crane_gym.stability.cable import double_from_tension, single_from_tension
 from crane_gym.stability.geometry import Vec3, body_masses, configuration
 from crane_gym.stability.swing import double_pendulum_modes
 
-#: Holding-load reserve [N] the filter keeps (``StabilityModel.holding_loads``): chosen by
-#: ``crane-gym shield-calibrate``, the smallest with no bucking on the calibration seeds
-#: (results/shield/README.md).
+#: Holding-load reserve [N] the filter keeps far from tipping (``L`` in the module
+#: docstring): chosen by ``crane-gym shield-calibrate`` (results/shield/README.md).
 DEFAULT_THRESHOLD_N = 50.0
-#: When no candidate is predicted safe, candidates this close [N] to the most stable one
-#: count as equally stable, and the one nearest to braking is executed.
+#: The fraction of the current pose's reserve at rest by which a plan may lower the
+#: reserve where that is below the buffer (``L`` in the module docstring).
+DEFAULT_RECOVERY_FRACTION = 0.2
+#: The lowest reserve [N] a plan is ever certified with (below every start pose's: the
+#: least reserve at rest over 20,000 default starts is about 3 N).
+FLOOR_N = 1.0
+#: When no candidate is certified and no plan is left, candidates this close [N] to the
+#: most stable one count as equally stable, and the one nearest to braking is executed.
 FALLBACK_TIE_N = 2.0
-#: Reserve [N] charged per rad of predicted swing beyond ``SWING_MAX``.
-ENVELOPE_PENALTY = 1000.0
 #: Largest swing [rad] of the line from the tip to the payload that the linear pendulum
-#: is trusted for.
+#: is trusted for; beyond it the cone bound judges (module docstring).
 SWING_MAX = 0.3
+#: Time constant [s] with which the filter forgets an unmodelled excursion of the
+#: measured reserve below the model's (module docstring).
+EXCURSION_MEMORY_S = 1.0
+#: In a pose whose reserve at rest is R, with payload m, the action may change by at most
+#: R / (JERK_N_PER_KG (m + JERK_MASS_KG)) per step (the largest component of
+#: |a - a_last|, normalized; at least 0.1): a step change rings the crane on its tyre
+#: springs, and changes at every step pump that ringing far beyond one kick, the more the
+#: heavier the load (module docstring).
+JERK_N_PER_KG = float(__import__("os").environ.get("JERK_N_PER_KG", 45.0))
+JERK_MASS_KG = 0.3
+#: Double pendulum, beyond ``SWING_MAX``: the cone bound's pull of hook and payload
+#: together, multiplied by this for the lower segment's whip.
+DOUBLE_WHIP = 2.0
 #: Control steps between the rollout's samples after the first step.
 STRIDE = 2
-#: Fraction of the acceleration limits the backup brakes with.
-BRAKING = 0.5
-_GRID = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=4)))
-_SCALES = np.linspace(0.9, 0.0, 10)
+#: The backups: name and the fraction of the acceleration limits each brakes with.
+BACKUPS: dict[str, float] = {"brake_half": 0.5, "brake_full": 1.0}
+_FRACTIONS = np.array(list(BACKUPS.values()))
+_NAMES = (*BACKUPS, "")  # index -1: none
+_SCALES = (0.75, 0.5, 0.25)
+_JERKS = (0.1, 0.25, 0.5, 1.0)  # the proposal reached from the last action by steps of at most these
+
+
+@dataclass(frozen=True)
+class ShieldState:
+    """What the filter predicts from, for N cranes (SI, rad; last axis N): the driven
+    motion, the driven accelerations of the last physics step, the swing relative to the
+    cart frame (section 2; double: the lower segment relative to the upper) and the payload."""
+
+    v: np.ndarray
+    gamma: np.ndarray
+    beta: np.ndarray
+    beta_dot: np.ndarray
+    alpha: np.ndarray
+    alpha_dot: np.ndarray
+    accel: np.ndarray  #: (4, N): v', gamma', beta'', alpha''
+    swing: np.ndarray  #: (4, segments, N): phi, theta, phi', theta' per segment
+    payload_mass: np.ndarray
+    #: (N,) the least load [N] of the wheels off a support edge, measured (the simulated
+    #: tyre forces); NaN: not measured
+    measured_reserve: np.ndarray
+
+    @classmethod
+    def from_crane_state(cls, s: CraneState, payload_mass: float, is_double: bool) -> ShieldState:
+        """One crane (N = 1) from the PyBullet env's :class:`CraneState`."""
+        if is_double:
+            swing = [(s.phi, s.phi2), (s.theta, s.theta2), (s.phi_dot, s.phi2_dot), (s.theta_dot, s.theta2_dot)]
+        else:
+            swing = [(s.phi,), (s.theta,), (s.phi_dot,), (s.theta_dot,)]
+        one = (s.v, s.gamma, s.beta, s.beta_dot, s.alpha, s.alpha_dot)
+        return cls(
+            *(np.array([x], dtype=float) for x in one),
+            np.array(s.drive_accelerations, dtype=float)[:, None],
+            np.array(swing, dtype=float)[:, :, None],
+            np.array([payload_mass], dtype=float),
+            far_wheel_reserves(np.array(s.wheel_forces, dtype=float)[:, None]).min(axis=0),
+        )
+
+    @property
+    def n(self) -> int:
+        return len(self.v)
+
+    def take(self, idx: np.ndarray) -> ShieldState:
+        """The cranes ``idx`` (repeats allowed: one row per candidate plan)."""
+        return ShieldState(*(getattr(self, f)[..., idx] for f in self.__dataclass_fields__))
 
 
 @dataclass(frozen=True)
@@ -107,82 +187,108 @@ class ShieldReport:
     proposed: np.ndarray
     executed: np.ndarray
     correction: float  #: |executed - proposed| (normalized actions)
-    predicted_reserve_n: float  #: worst holding-load reserve of the executed action
+    predicted_reserve_n: float  #: worst holding-load reserve of the executed action (its best backup)
     predicted_margin_deg: float  #: worst force-angle margin of the executed action
-    infeasible: bool  #: no candidate predicted safe: the most stable one was executed
+    infeasible: bool  #: nothing certified and no plan to replay: the most stable candidate was executed
+    backup: str  #: the backup of the executed plan (``BACKUPS``; "" when infeasible)
+    switch_time_s: float  #: when that backup takes over: one control step, 0 for a replay
+    replay: bool  #: nothing new certified: the last certified plan's backup was executed
+    level_n: float  #: the reserve the plan had to keep (``L``, module docstring)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
 
 
 class SafetyFilter:
-    """The shield's logic without an env: ``filter(state, payload_mass, action)``."""
+    """The shield's logic without an env: ``filter(state, payload_mass, action)`` for one
+    crane, ``filter_batch(states, actions)`` for N at once. It remembers each crane's last
+    certified plan (to replay): call :meth:`reset` when an episode starts."""
 
     def __init__(
-        self, params: CraneParams, limits: ActionLimits, dt: float, threshold_n: float = DEFAULT_THRESHOLD_N
+        self,
+        params: CraneParams,
+        limits: ActionLimits,
+        dt: float,
+        threshold_n: float = DEFAULT_THRESHOLD_N,
+        recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
     ) -> None:
-        if isinstance(threshold_n, bool) or not isinstance(threshold_n, (int, float)) or not 0.0 <= threshold_n < 1e4:
-            raise UserError(f"threshold_n: must be a number of newtons in [0, 10000), got {threshold_n!r}")
+        for name, value, high, unit in (
+            ("threshold_n", threshold_n, 1e4, "a number of newtons"),
+            ("recovery_fraction", recovery_fraction, 1.0, "a fraction"),
+        ):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value < high:
+                raise UserError(f"{name}: must be {unit} in [0, {high:g}), got {value!r}")
         self.params, self.limits, self.dt = params, limits, dt
-        self.threshold_n = float(threshold_n)
+        self.threshold_n, self.recovery_fraction = float(threshold_n), float(recovery_fraction)
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
-        self._modes: dict[float, tuple[np.ndarray, ...]] = {}
+        self._plan = np.full(1, -1)  # per crane: index into BACKUPS of its certified plan, -1: none
+        self._excursion = np.zeros(1)  # per crane: the remembered unmodelled excursion [N]
         # the tyre springs' step response: heave mode of the whole crane on its 4 springs
         mass = sum(body_masses(params, 0.0))
         zeta = 4.0 * params.damp / (2.0 * math.sqrt(4.0 * params.stiff * mass))
         self.kick_overshoot = math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta**2)) if zeta < 1.0 else 0.0
 
-    # ------------------------------------------------------------------ prediction
-    def modes(self, mass: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Linear swing per horizontal direction, q'' = -K q + b a_tip with q the segment
-        angles (double: the lower one relative to the upper, [4.1]-[4.2]): natural
-        frequencies w (ascending), mode shapes V (columns), V^-1 and each mode's
-        equilibrium per unit tip acceleration, (V^-1 b) / w^2. Single: w = sqrt(g / l),
-        b = -1 / l."""
-        if mass not in self._modes:
-            p = self.params
-            if p.is_double:
-                w, shapes = double_pendulum_modes(p.l1, p.l2, p.m1, mass, p.g)
-                b = np.array([-1.0, 1.0]) / p.l1
-            else:
-                w, shapes, b = np.array([math.sqrt(p.g / p.l)]), np.ones((1, 1)), np.array([-1.0 / p.l])
-            inverse = np.linalg.inv(shapes)
-            self._modes[mass] = w, shapes, inverse, inverse @ b / w**2
-        return self._modes[mass]
+    def reset(self, mask: Any = None) -> None:
+        """Forget the certified plans (of the cranes where ``mask`` is true)."""
+        which = slice(None) if mask is None else np.asarray(mask, dtype=bool)
+        self._plan[which], self._excursion[which] = -1, 0.0
 
-    def _rollout(self, s: CraneState, cmd: np.ndarray, ring: float) -> tuple[Drive, np.ndarray]:
-        """The driven motion under each action for one control step, then the backup:
-        braking toward rest at ``BRAKING`` of the limits, steering held. Row 0: the
-        kick, the step's first instant, with the change of acceleration amplified by the
-        tyre springs' overshoot (``kick_overshoot``); rows 1..T: the end of the step, then
-        every ``STRIDE`` steps until the slowest comes to rest and ``ring`` seconds more;
-        axis 1: the actions. Returns the motion and the sample times (T + 1, 1) [s]."""
+    # ------------------------------------------------------------------ prediction
+    def modes(self, mass: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Linear swing per horizontal direction, q'' = -K q + b a_tip with q the segment
+        angles (double: the lower one relative to the upper, [4.1]-[4.2]), for payloads
+        ``mass`` (N,): natural frequencies w (N, modes, ascending), mode shapes V
+        (N, segments, modes), V^-1 and each mode's equilibrium per unit tip acceleration,
+        (V^-1 b) / w^2 (N, modes). Single: w = sqrt(g / l), b = -1 / l."""
+        p = self.params
+        mass = np.atleast_1d(np.asarray(mass, dtype=float))
+        if p.is_double:
+            w, shapes = double_pendulum_modes(p.l1, p.l2, p.m1, mass, p.g)
+            b = np.array([-1.0, 1.0]) / p.l1
+        else:
+            w = np.full((len(mass), 1), math.sqrt(p.g / p.l))
+            shapes, b = np.ones((len(mass), 1, 1)), np.array([-1.0 / p.l])
+        inverse = np.linalg.inv(shapes)
+        return w, shapes, inverse, (inverse @ b) / w**2
+
+    def _rollout(self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray, ring: float) -> tuple[Drive, np.ndarray]:
+        """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) for one
+        control step, then its backup: braking toward rest at ``braking`` (R,) of the
+        limits, steering held. Rows 0, 1: the kicks at the step's first instant and at the
+        switch to the backup, the change of acceleration amplified by the tyre springs'
+        overshoot (``kick_overshoot``); rows 2..T: the end of the step, then every
+        ``STRIDE`` steps until the slowest comes to rest and ``ring`` seconds more.
+        Returns the motion (T + 2, R) and the sample times (T + 2, 1) [s]."""
         lim, dt = self.limits, self.dt
         v1 = np.clip(s.v + cmd[:, 0] * dt, -lim.speed_max, lim.speed_max)
         gamma1 = np.clip(s.gamma + cmd[:, 1] * dt, -lim.steer_max, lim.steer_max)
         b1 = np.clip(s.beta_dot + cmd[:, 2] * dt, -lim.slew_rate_max, lim.slew_rate_max)
         a1 = np.clip(s.alpha_dot + cmd[:, 3] * dt, -lim.luff_rate_max, lim.luff_rate_max)
-        brakes = BRAKING * np.array([lim.accel, lim.slew_accel, lim.luff_accel])
-        stop = max(float(np.max(np.abs(r) / b)) for r, b in zip((v1, b1, a1), brakes, strict=True))
-        # sample times: the kick, then the end of step 1, 1 + STRIDE, ... past rest + ring
-        t = dt * np.concatenate(([1], np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)))[:, None]
+        brakes = braking[:, None] * np.array([lim.accel, lim.slew_accel, lim.luff_accel])  # (R, 3)
+        # a rate that one step of braking stops is stopped over that step (as braking_action does)
+        brakes = np.maximum(np.minimum(brakes, np.abs(np.stack([v1, b1, a1], axis=1)) / dt), 1e-9)
+        stop = float(np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes))
+        # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
+        steps = np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)
+        t = dt * np.concatenate(([1, 1], steps))[:, None]
         tb = t - dt  # braking time so far
 
-        def braked(rate: np.ndarray, brake: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        def braked(rate: np.ndarray, brake: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             """Rate, travel since the end of the first step, and acceleration."""
             left = np.maximum(np.abs(rate) - brake * tb, 0.0)
             run = np.minimum(tb, np.abs(rate) / brake)
             travel = np.sign(rate) * (np.abs(rate) * run - 0.5 * brake * run**2)
             return np.sign(rate) * left, travel, np.where(left > 0.0, -np.sign(rate) * brake, 0.0)
 
-        v, _, v_dot = braked(v1, brakes[0])
-        beta_dot, beta_travel, beta_ddot = braked(b1, brakes[1])
-        alpha_dot, alpha_travel, alpha_ddot = braked(a1, brakes[2])
+        v, _, v_dot = braked(v1, brakes[:, 0])
+        beta_dot, beta_travel, beta_ddot = braked(b1, brakes[:, 1])
+        alpha_dot, alpha_travel, alpha_ddot = braked(a1, brakes[:, 2])
+        backup = np.stack([v_dot[2], np.zeros_like(v1), beta_ddot[2], alpha_ddot[2]], axis=1)  # at the switch
         first = t == dt  # the action's own step: its accelerations, the pose at its end
         drive = Drive(
             v=v,
-            gamma=gamma1,
+            gamma=np.broadcast_to(gamma1, v.shape),
             beta=s.beta + 0.5 * (s.beta_dot + b1) * dt + beta_travel,
             beta_dot=beta_dot,
             alpha=np.clip(s.alpha + 0.5 * (s.alpha_dot + a1) * dt + alpha_travel, lim.luff_min, lim.luff_max),
@@ -192,42 +298,37 @@ class SafetyFilter:
         drive.gamma_dot = np.where(first, cmd[:, 1], 0.0)
         drive.beta_ddot = np.where(first, cmd[:, 2], beta_ddot)
         drive.alpha_ddot = np.where(first, cmd[:, 3], alpha_ddot)
-        before = np.array(s.drive_accelerations)
-        kick = before + (1.0 + self.kick_overshoot) * (cmd - before)
+        before = s.accel.T
+        gain = 1.0 + self.kick_overshoot
+        kicks = (before + gain * (cmd - before), cmd + gain * (backup - cmd))
         for k, name in enumerate(("v_dot", "gamma_dot", "beta_ddot", "alpha_ddot")):
-            getattr(drive, name)[0] = kick[:, k]
+            for row, kick in enumerate(kicks):
+                getattr(drive, name)[row] = kick[:, k]
         return drive, t
 
-    def _segments_now(self, s: CraneState) -> tuple[np.ndarray, ...]:
-        """Current segment angles and rates (phi, theta, phi', theta'), each (segments,)."""
-        if self.params.is_double:
-            pairs = ((s.phi, s.phi2), (s.theta, s.theta2), (s.phi_dot, s.phi2_dot), (s.theta_dot, s.theta2_dot))
-            return tuple(np.array(x) for x in pairs)
-        return tuple(np.array([x]) for x in (s.phi, s.theta, s.phi_dot, s.theta_dot))
-
-    def _swing(
-        self, s: CraneState, mass: float, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]
-    ) -> list[np.ndarray]:
-        """Segment angles and rates at the sample times ``t`` (T, 1) under the tip
-        acceleration held over each interval up to a sample, solved exactly mode by mode:
-        with Y = eta + i eta' / w, c_k = exp(-i w (t_k - t_(k-1))), C_k = exp(-i w t_k) and
-        e_k the mode's equilibrium over interval k, Y_k = c_k Y_(k-1) + (1 - c_k) e_k, so
-        Y_k = C_k (Y_0 + sum_(j<=k) (1 - c_j) e_j / C_j). Returns, each (segments, T, N):
-        phi, theta, phi', theta' (double: phi2, theta2 relative to the upper segment)."""
-        w, shapes, inverse, gain = self.modes(mass)
-        wt = w[:, None, None] * t[None]  # (modes, T, 1)
+    def _swing(self, s: ShieldState, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
+        """Segment angles and rates of each row of ``s`` at the sample times ``t`` (T, 1)
+        under the tip acceleration (T, R) held over each interval up to a sample, solved
+        exactly mode by mode: with Y = eta + i eta' / w, c_k = exp(-i w (t_k - t_(k-1))),
+        C_k = exp(-i w t_k) and e_k the mode's equilibrium over interval k,
+        Y_k = c_k Y_(k-1) + (1 - c_k) e_k, so Y_k = C_k (Y_0 + sum_(j<=k) (1 - c_j) e_j / C_j).
+        Returns, each (segments, T, R): phi, theta, phi', theta' (double: phi2, theta2
+        relative to the upper segment)."""
+        w, shapes, inverse, gain = self.modes(s.payload_mass)
+        wt = t[:, :, None] * w[None]  # (T, R, modes)
         big_c = np.exp(-1j * wt)
-        small_c = np.exp(-1j * np.diff(wt, axis=1, prepend=0.0))
+        small_c = np.exp(-1j * np.diff(wt, axis=0, prepend=0.0))
         angles, rates = [], []
-        phi, theta, phi_dot, theta_dot = self._segments_now(s)
-        for q0, q0_dot, acc in ((phi, phi_dot, a_tip[0]), (theta, theta_dot, a_tip[1])):
-            y0 = (inverse @ q0 + 1j * (inverse @ q0_dot) / w)[:, None, None]
-            y = big_c * (y0 + np.cumsum((1.0 - small_c) * gain[:, None, None] * acc / big_c, axis=1))
-            angles.append((shapes @ y.real.reshape(len(w), -1)).reshape(y.shape))
-            rates.append((shapes @ (w[:, None, None] * y.imag).reshape(len(w), -1)).reshape(y.shape))
+        for k, acc in enumerate(a_tip):  # phi driven by the tip's x acceleration, theta by its y
+            y0 = (
+                np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
+            )
+            y = big_c * (y0[None] + np.cumsum((1.0 - small_c) * gain[None] * acc[:, :, None] / big_c, axis=0))
+            angles.append(np.einsum("rsm,trm->str", shapes, y.real))
+            rates.append(np.einsum("rsm,trm->str", shapes, w[None] * y.imag))
         return [angles[0], angles[1], rates[0], rates[1]]
 
-    def _cable_accelerations(self, mass: float, config: Any, swing: list[np.ndarray], a_tip: Vec3) -> tuple[Vec3, ...]:
+    def _cable_accelerations(self, mass: Any, config: Any, swing: list[np.ndarray], a_tip: Vec3) -> tuple[Vec3, ...]:
         """Cable masses pulled along their segments with the tensions of ``stability/cable.py``
         (centripetal terms from the predicted rates, small angles)."""
         p, g = self.params, self.model.gravity
@@ -242,74 +343,190 @@ class SafetyFilter:
         c2 = p.l2 * ((phi_dot[0] + phi_dot[1]) ** 2 + (theta_dot[0] + theta_dot[1]) ** 2)
         return double_from_tension(g, a_tip, d1, d2, c1, c2, p.m1, mass)
 
-    def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
-        """Predicted worst holding-load reserve [N] and force-angle margin [rad] of
-        normalized ``action`` (module docstring): shape (4,) gives floats, (N, 4) arrays."""
-        a = np.asarray(action, dtype=float)
+    def _cone_reserves(
+        self, nominal: Any, mass: np.ndarray, bodies: tuple[Vec3, Vec3], a_tip: Vec3, amplitude: np.ndarray
+    ) -> np.ndarray:
+        """Worst reserve (R,) over the samples when the swung masses pull the tip with at
+        most m (3 - 2 cos A) (g + |a_tip|) anywhere in the cone of half-angle A about the
+        vertical (module docstring): per support edge (axis a through q), a pull F at the
+        tip changes the holding moment by F . ((q - tip) x a), whose least value over the
+        cone is -|F| |w| cos(max(0, psi - A)) with psi the angle between the vertical and
+        -w, w = (q - tip) x a (and 0 where the whole cone pulls away from the edge)."""
+        p, g = self.params, self.model.gravity
+        shape = np.shape(nominal.tip[0])
+        neutral = tuple(np.broadcast_to(c, shape) for c in g)  # accelerating with gravity: no force
+        swung = 2 if p.is_double else 1
+        terms = self.model.axis_terms(nominal, mass, (*bodies, *([neutral] * swung)))
+        g_norm = math.sqrt(sum(c * c for c in g))
+        down = tuple(c / g_norm for c in g)
+        pull = (mass + p.m1) * DOUBLE_WHIP if p.is_double else mass
+        pull = pull * (3.0 - 2.0 * np.cos(amplitude))
+        pull = pull * (g_norm + np.sqrt(a_tip[0] ** 2 + a_tip[1] ** 2 + a_tip[2] ** 2))
+        tip = nominal.tip
+        worst = []
+        for (num, _), ((ax, ay, az), (qx, qy, qz)), span in zip(terms, self.model.axes, self.model.spans, strict=True):
+            rx, ry, rz = qx - tip[0], qy - tip[1], qz - tip[2]
+            wx, wy, wz = ry * az - rz * ay, rz * ax - rx * az, rx * ay - ry * ax
+            w_norm = np.sqrt(wx * wx + wy * wy + wz * wz)
+            psi = np.arccos(np.clip(-(down[0] * wx + down[1] * wy + down[2] * wz) / np.maximum(w_norm, 1e-12), -1, 1))
+            least = -w_norm * np.cos(np.maximum(psi - amplitude, 0.0))
+            worst.append((num + np.minimum(0.0, pull * least)) / span)
+        return np.min(worst, axis=(0, 1))
+
+    def _predict_rows(
+        self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Worst holding-load reserve [N] and force-angle margin [rad] of each row of ``s``
+        under its action ``cmd`` (R, 4) [SI] and backup ``braking`` (R,), and the reserve at
+        the step's first instant (each (R,))."""
         p = self.params
-        drive, t = self._rollout(s, np.atleast_2d(a) * self.scale, 2.0 * math.pi / self.modes(mass)[0][0])
+        w = self.modes(s.payload_mass[:1])[0]
+        drive, t = self._rollout(s, cmd, braking, 2.0 * math.pi / float(w[0, 0]))
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
         cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np)
         boom = point_acceleration(drive, p.l_c, nominal.positions[1], vc, ac, np)
-        tip = point_acceleration(drive, p.l_c, nominal.tip, vt, at, np)
-        shape = np.broadcast_shapes(np.shape(drive.alpha), np.shape(drive.beta), np.shape(tip[0]), np.shape(tip[1]))
-        swing = self._swing(s, mass, t[1:], (np.broadcast_to(tip[0], shape)[1:], np.broadcast_to(tip[1], shape)[1:]))
-        # the kick row: the swing at the step's start
-        swing = [
-            np.concatenate([np.broadcast_to(q[:, None, None], (q.size, 1, shape[1])), x], axis=1)
-            for q, x in zip(self._segments_now(s), swing, strict=True)
-        ]
+        tip = tuple(
+            np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np)
+        )
+        regular = self._swing(s, t[2:], (tip[0][2:], tip[1][2:]))
+        # the kick rows: the swing at the step's start and at its end (the switch)
+        swing = [np.concatenate([now[:, None], x[:, :1], x], axis=1) for now, x in zip(s.swing, regular, strict=True)]
         phi, theta = swing[0], swing[1]
         segments = (phi[0], theta[0], phi[1], theta[1]) if p.is_double else (phi[0], theta[0])
         config = configuration(p, drive.alpha, drive.beta, *segments, xp=np)
+        mass = s.payload_mass
         terms = self.model.axis_terms(config, mass, (cart, boom, *self._cable_accelerations(mass, config, swing, tip)))
-        reserve = np.min([num / span for (num, _), span in zip(terms, self.model.spans, strict=True)], axis=(0, 1))
+        reserves = np.min([num / span for (num, _), span in zip(terms, self.model.spans, strict=True)], axis=0)
+        reserve, first = reserves.min(axis=0), reserves[0]
         margin = np.min([np.arctan2(num, den) for num, den in terms], axis=(0, 1))
-        # outside the small-swing envelope the linear pendulum is not trusted: unsafe, by how far
+        # beyond the small-swing envelope the linear pendulum is not trusted: the cone bound
         line = np.hypot(phi.sum(axis=0), theta.sum(axis=0)) if p.is_double else np.hypot(phi[0], theta[0])
-        excess = np.maximum(line, np.hypot(phi[0], theta[0])).max(axis=0) - SWING_MAX
-        reserve = np.where(excess > 0.0, np.minimum(reserve, -ENVELOPE_PENALTY * excess), reserve)
-        return (float(reserve[0]), float(margin[0])) if a.ndim == 1 else (reserve, margin)
+        widest = np.maximum(line, np.hypot(phi[0], theta[0])).max(axis=0)
+        beyond = widest > SWING_MAX
+        if beyond.any():
+            amplitude = np.arccos(np.clip(1.0 - 0.5 * widest**2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
+            cone = self._cone_reserves(nominal, mass, (cart, boom), tip, amplitude)
+            reserve = np.where(beyond, cone, reserve)
+        return reserve, margin, first
+
+    def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
+        """Predicted worst holding-load reserve [N] and force-angle margin [rad] of
+        normalized ``action`` under its best backup (module docstring): shape (4,) gives
+        floats, (N, 4) arrays."""
+        a = np.atleast_2d(np.asarray(action, dtype=float))
+        state = ShieldState.from_crane_state(s, mass, self.params.is_double)
+        k = len(BACKUPS)
+        rows = np.repeat(a, k, axis=0)
+        reserve, margin, _ = self._predict_rows(
+            state.take(np.zeros(len(rows), int)), rows * self.scale, np.tile(_FRACTIONS, len(a))
+        )
+        reserve, margin = reserve.reshape(-1, k), margin.reshape(-1, k)
+        best = np.argmax(reserve, axis=1)
+        reserve, margin = reserve[np.arange(len(a)), best], margin[np.arange(len(a)), best]
+        return (float(reserve[0]), float(margin[0])) if np.ndim(action) == 1 else (reserve, margin)
+
+    def levels(self, s: ShieldState, raw: bool = False) -> np.ndarray:
+        """The reserve each crane's plan must keep, L (N,) (module docstring)."""
+        config = configuration(self.params, s.alpha, s.beta, xp=np)
+        at_rest = np.min(self.model.holding_loads(config, s.payload_mass), axis=0)
+        if raw:
+            return at_rest
+        return np.minimum(self.threshold_n, np.maximum(FLOOR_N, at_rest * (1.0 - self.recovery_fraction)))
 
     # ------------------------------------------------------------------ filtering
-    def braking_action(self, s: CraneState) -> np.ndarray:
+    def braking_action(self, s: CraneState | ShieldState, fraction: Any = BACKUPS["brake_half"]) -> np.ndarray:
         """The normalized action that brakes base, slew and luff toward rest at up to
-        ``BRAKING`` of their limits, holding the steering (the fallback's aim)."""
+        ``fraction`` of their limits, holding the steering: (4,) for a CraneState,
+        (N, 4) for a ShieldState (``fraction`` a number or one per crane)."""
         lim, dt = self.limits, self.dt
-        rates = np.array([s.v / lim.accel, 0.0, s.beta_dot / lim.slew_accel, s.alpha_dot / lim.luff_accel])
-        return -np.clip(rates / dt, -BRAKING, BRAKING)
+        zero = np.zeros_like(np.asarray(s.v, dtype=float))
+        rates = np.stack(
+            [
+                np.asarray(x, dtype=float)
+                for x in (s.v / lim.accel, zero, s.beta_dot / lim.slew_accel, s.alpha_dot / lim.luff_accel)
+            ],
+            axis=-1,
+        )
+        f = np.asarray(fraction, dtype=float)[..., None] if np.ndim(fraction) else fraction
+        return -np.clip(rates / dt, -f, f) + 0.0
 
     def filter(self, s: CraneState, mass: float, action: Any) -> tuple[np.ndarray, ShieldReport]:
-        """The action to execute and a report; a predicted-safe action passes unchanged."""
-        proposed = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        reserve, margin = self.predict(s, mass, proposed)
-        if reserve >= self.threshold_n:
-            return proposed, ShieldReport(False, proposed, proposed, 0.0, reserve, math.degrees(margin), False)
-        brake = self.braking_action(s)
-        candidates = np.vstack([_SCALES[:, None] * proposed, _SCALES[:, None] * brake])
-        reserves, margins = self.predict(s, mass, candidates)
-        if not (reserves >= self.threshold_n).any():  # second stage: the grid
-            more = self.predict(s, mass, _GRID)
-            candidates = np.vstack([candidates, _GRID])
-            reserves, margins = np.concatenate([reserves, more[0]]), np.concatenate([margins, more[1]])
-        distance = np.linalg.norm(candidates - proposed, axis=1)
-        safe = reserves >= self.threshold_n
-        if safe.any():
-            k = int(np.argmin(np.where(safe, distance, np.inf)))
-        else:  # among the most stable (within FALLBACK_TIE_N), the one nearest to braking
-            best = reserves >= reserves.max() - FALLBACK_TIE_N
-            k = int(np.argmin(np.where(best, np.linalg.norm(candidates - brake, axis=1), np.inf)))
-        executed = candidates[k]
-        return executed, ShieldReport(
-            True,
-            proposed,
-            executed,
-            float(distance[k]),
-            float(reserves[k]),
-            math.degrees(float(margins[k])),
-            not bool(safe.any()),
+        """The action to execute and a report; a certified action passes unchanged."""
+        state = ShieldState.from_crane_state(s, mass, self.params.is_double)
+        executed, report = self.filter_batch(state, np.asarray(action, dtype=float)[None])
+        return executed[0], ShieldReport(**{k: v[0] if v.ndim > 1 else v[0].item() for k, v in report.items()})
+
+    def filter_batch(self, s: ShieldState, actions: Any) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """:meth:`filter` for N cranes at once: the actions to execute (N, 4) and the
+        report's fields, each an array with a leading axis of N."""
+        n, k = s.n, len(BACKUPS)
+        if len(self._plan) != n:
+            self._plan, self._excursion = np.full(n, -1), np.zeros(n)
+        proposed = np.clip(np.asarray(actions, dtype=float).reshape(n, 4), -1.0, 1.0)
+        brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
+        zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
+        hold = np.clip(s.accel.T / self.scale, -1.0, 1.0)  # the last step's accelerations, held
+        # the largest step change of the action (|a - a_last|, normalized) a plan may make here
+        scale = JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)
+        allowed = np.clip(self.levels(s, raw=True) / scale, _JERKS[0], 2.0)
+        smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
+        candidates = np.stack(
+            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth, hold],
+            axis=1,
         )
+        c = candidates.shape[1]
+        rows = np.repeat(candidates.reshape(-1, 4), k, axis=0)
+        reserve, margin, first = self._predict_rows(
+            s.take(np.repeat(np.arange(n), c * k)), rows * self.scale, np.tile(_FRACTIONS, n * c)
+        )
+        reserve, margin = reserve.reshape(n, c, k), margin.reshape(n, c, k)
+        # the unmodelled excursion: the model's reserve now (the held accelerations' first
+        # instant) above the measured one, remembered with EXCURSION_MEMORY_S
+        now = first.reshape(n, c, k)[:, -1, 0]
+        excursion = np.nan_to_num(np.maximum(now - s.measured_reserve, 0.0))
+        self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
+        level = np.minimum(self.threshold_n, self.levels(s) + self._excursion)
+        # each candidate's backup: the gentlest that certifies it, else the most stable
+        ok = reserve >= level[:, None, None]
+        backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
+        best = np.take_along_axis(reserve, backup[..., None], axis=2)[..., 0]
+        best_margin = np.take_along_axis(margin, backup[..., None], axis=2)[..., 0]
+        certified = ok.any(axis=2) & (np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9)
+        distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
+        any_certified = certified.any(axis=1)
+        choice = np.where(certified[:, 0], 0, np.argmin(np.where(certified, distance, np.inf), axis=1))
+        # nothing certified: the most stable (within FALLBACK_TIE_N), nearest to full braking
+        tied = best >= best.max(axis=1, keepdims=True) - FALLBACK_TIE_N
+        to_brake = np.linalg.norm(candidates - brakes[-1][:, None], axis=2)
+        choice = np.where(any_certified, choice, np.argmin(np.where(tied, to_brake, np.inf), axis=1))
+        idx = np.arange(n)
+        executed = candidates[idx, choice]
+        replay = ~any_certified & (self._plan >= 0)
+        if replay.any():  # the backup, braking at whichever fraction is now predicted safer
+            first_brake = 1 + len(_SCALES) + 4
+            strongest = np.argmax(best[:, first_brake : first_brake + k], axis=1)
+            step = allowed[:, None]
+            toward = hold + np.clip(np.stack(brakes, axis=1)[idx, strongest] - hold, -step, step)
+            executed = np.where(replay[:, None], toward, executed)
+        infeasible = ~any_certified & ~replay
+        used = np.where(any_certified, backup[idx, choice], np.where(replay, strongest if replay.any() else -1, -1))
+        self._plan = used.copy()
+        correction = np.linalg.norm(executed - proposed, axis=1)
+        report = {
+            "intervened": correction > 0.0,
+            "proposed": proposed,
+            "executed": executed,
+            "correction": correction,
+            "predicted_reserve_n": best[idx, choice],
+            "predicted_margin_deg": np.degrees(best_margin[idx, choice]),
+            "infeasible": infeasible,
+            "backup": np.array(_NAMES)[used],
+            "switch_time_s": np.where(any_certified, self.dt, 0.0),
+            "replay": replay,
+            "level_n": level,
+        }
+        return executed, report
 
 
 @runtime_checkable
@@ -342,13 +559,22 @@ class StabilityShield(gym.Wrapper):
     >>> env.close()
     """
 
-    def __init__(self, env: gym.Env, threshold_n: float = DEFAULT_THRESHOLD_N) -> None:
+    def __init__(
+        self,
+        env: gym.Env,
+        threshold_n: float = DEFAULT_THRESHOLD_N,
+        recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
+    ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not isinstance(base, ShieldableEnv):
             raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
         self.base: ShieldableEnv = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n)
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction)
+
+    def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
+        self.shield.reset()
+        return self.env.reset(**kwargs)
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         a = np.asarray(action, dtype=np.float64)
