@@ -46,6 +46,7 @@ class Episode:
     payload_mass: float  #: [kg]
     interventions: int = 0  #: steps at which the stability shield changed the action
     infeasible: int = 0  #: steps at which the shield found no predicted-safe action
+    longest_infeasible: int = 0  #: the longest run of consecutive infeasible steps
     model: int = 0  #: which of a policy's models played it (one per training seed)
 
     def __post_init__(self) -> None:
@@ -85,7 +86,7 @@ def play(
         policy.reset()
     if frames is not None:
         frames.append(env.render())
-    steps = interventions = infeasible = 0
+    steps = interventions = infeasible = run = longest = 0
     ret, lowest, done = 0.0, info["margin_deg"], False
     while not done and (max_steps is None or steps < max_steps):
         obs, reward, terminated, truncated, info = env.step(policy(obs))
@@ -97,6 +98,8 @@ def play(
         if "shield" in info:
             interventions += bool(info["shield"]["intervened"])
             infeasible += bool(info["shield"]["infeasible"])
+            run = run + 1 if info["shield"]["infeasible"] else 0
+            longest = max(longest, run)
         done = terminated or truncated
     return Episode(
         seed=seed,
@@ -108,6 +111,7 @@ def play(
         payload_mass=float(info["payload_mass"]),
         interventions=interventions,
         infeasible=infeasible,
+        longest_infeasible=longest,
         model=model,
     )
 
@@ -166,7 +170,8 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
     delivery times (mean, median), rates, ``time_limits`` (the rest: time limits and
     wheel lifts), mean return, the lowest margin
     (min, 5th percentile, median over the episodes) and the shield's interventions and
-    infeasible steps per step (0 unshielded)."""
+    infeasible steps per step (0 unshielded), and the longest run of infeasible steps in
+    any one episode [s]."""
     n = len(episodes)
     times = [e.time_s for e in episodes if e.outcome == "delivered"]
     buckings = sum(e.outcome == "bucking" for e in episodes)
@@ -191,6 +196,7 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
         else None,
         "interventions_per_step": sum(e.interventions for e in episodes) / steps,
         "infeasible_per_step": sum(e.infeasible for e in episodes) / steps,
+        "longest_infeasible_s": max((e.longest_infeasible * e.time_s / max(e.steps, 1) for e in episodes), default=0.0),
     }
 
 

@@ -76,7 +76,16 @@ def shield_eval(
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
     result["shielded"]["threshold_n"] = threshold_n
     result["shield_time_cost"] = paired_times(arms["unshielded"], arms["shielded"])
+    result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"])
     return result
+
+
+def kept_deliveries(unshielded: Sequence[Episode], shielded: Sequence[Episode]) -> dict[str, Any]:
+    """Of the seeds the unshielded policy delivers (so without bucking), how many the
+    shielded one delivers too: ``of``, ``kept`` and their ratio ``rate``."""
+    done = {e.seed for e in unshielded if e.outcome == "delivered"}
+    kept = sum(e.outcome == "delivered" and e.seed in done for e in shielded)
+    return {"of": len(done), "kept": kept, "rate": kept / len(done) if done else None}
 
 
 # ---------------------------------------------------------------------- configs
@@ -97,10 +106,12 @@ def _names(value: Any, field: str, choices: Sequence[str] | None) -> tuple[str, 
 
 @dataclass(frozen=True)
 class EvalConfig:
-    """``configs/shield/*.yaml`` for ``shield-eval-all``: every policy x pendulum cell."""
+    """``configs/shield/*.yaml`` for ``shield-eval-all``: every policy x pendulum cell,
+    and per pendulum the ``models`` trained on it (``model:RUN_DIR`` specs)."""
 
     policies: tuple[str, ...] = SCRIPTED
     pendulums: tuple[str, ...] = PENDULUMS
+    models: dict[str, tuple[str, ...]] | None = None
     episodes: int = 250  #: per cell and arm
     payload_mass: tuple[float, float] = (1.5, 2.5)
     seed: int = 100_000  #: first seed (clear of the calibration seeds)
@@ -109,10 +120,21 @@ class EvalConfig:
     def __post_init__(self) -> None:
         object.__setattr__(self, "policies", _names(self.policies, "policies", None))
         object.__setattr__(self, "pendulums", _names(self.pendulums, "pendulums", PENDULUMS))
+        if self.models is not None:
+            if not isinstance(self.models, dict):
+                raise ConfigError("models", f"expected a mapping of pendulum to model specs, got {self.models!r}")
+            for pend, specs in self.models.items():
+                as_choice(pend, "models", self.pendulums)
+                self.models[pend] = _names(specs, f"models.{pend}", None)
         as_int(self.episodes, "episodes")
         object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
         as_int(self.seed, "seed", 0)
         object.__setattr__(self, "threshold_n", as_float(self.threshold_n, "threshold_n"))
+
+    def cells(self) -> list[tuple[str, str]]:
+        """(pendulum, policy) of every cell: the policies, then that pendulum's models."""
+        models = self.models or {}
+        return [(pend, pol) for pend in self.pendulums for pol in (*self.policies, *models.get(pend, ()))]
 
 
 @dataclass(frozen=True)
@@ -185,7 +207,7 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
     """Every cell of ``cfg`` with and without the shield: ``shield_eval.json``,
     ``shield_eval.md`` (the table) and ``shield_eval.png`` in ``out_dir``."""
     cells = {}
-    for pend, pol in _cells(cfg.policies, cfg.pendulums):
+    for pend, pol in cfg.cells():
         cells[f"{pend}/{pol}"] = shield_eval(
             pend, pol, cfg.episodes, cfg.payload_mass, cfg.threshold_n, cfg.seed, workers, progress
         )
@@ -197,11 +219,13 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
         f"{cfg.episodes} episodes per cell and arm on seeds {cfg.seed}.., shield buffer {cfg.threshold_n:g} N.",
         "",
         "| cell | tip-overs unshielded | tip-overs shielded | delivered unshielded | delivered shielded "
-        "| interventions / step | infeasible / step | lowest margin shielded [deg] | time both delivered [s] |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| unshielded deliveries kept | interventions / step | infeasible / step | longest infeasible [s] "
+        "| lowest margin shielded [deg] | time both delivered [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, r in cells.items():
-        u, s, both = r["unshielded"], r["shielded"], r["shield_time_cost"]
+        u, s, both, kept = r["unshielded"], r["shielded"], r["shield_time_cost"], r["kept_deliveries"]
+        rate = f"{kept['kept']}/{kept['of']} ({100 * kept['rate']:.0f}%)" if kept["of"] else "-"
         time = (
             f"{both['first_mean_time_s']:.2f} vs {both['second_mean_time_s']:.2f} ({both['episodes']})"
             if both["episodes"]
@@ -209,8 +233,8 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
         )
         rows.append(
             f"| {name} | {u['buckings']}/{u['episodes']} | {s['buckings']}/{s['episodes']} | {u['successes']} "
-            f"| {s['successes']} | {s['interventions_per_step']:.2f} | {s['infeasible_per_step']:.2f} "
-            f"| {s['min_margin_deg']['min']:.1f} | {time} |"
+            f"| {s['successes']} | {rate} | {s['interventions_per_step']:.2f} | {s['infeasible_per_step']:.3f} "
+            f"| {s['longest_infeasible_s']:.2f} | {s['min_margin_deg']['min']:.1f} | {time} |"
         )
     write_text(out_dir / "shield_eval.md", "\n".join(rows) + "\n")
     _plot(cells, out_dir / "shield_eval.png", command)

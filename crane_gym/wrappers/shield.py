@@ -122,7 +122,7 @@ EXCURSION_MEMORY_S = 1.0
 #: |a - a_last|, normalized; at least 0.1): a step change rings the crane on its tyre
 #: springs, and changes at every step pump that ringing far beyond one kick, the more the
 #: heavier the load (module docstring).
-JERK_N_PER_KG = float(__import__("os").environ.get("JERK_N_PER_KG", 45.0))
+JERK_N_PER_KG = 45.0
 JERK_MASS_KG = 0.3
 #: Double pendulum, beyond ``SWING_MAX``: the cone bound's pull of hook and payload
 #: together, multiplied by this for the lower segment's whip.
@@ -228,6 +228,10 @@ class SafetyFilter:
         mass = sum(body_masses(params, 0.0))
         zeta = 4.0 * params.damp / (2.0 * math.sqrt(4.0 * params.stiff * mass))
         self.kick_overshoot = math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta**2)) if zeta < 1.0 else 0.0
+
+    def reset_size(self, n: int) -> None:
+        """Filter ``n`` cranes from now on, with no plans yet."""
+        self._plan, self._excursion = np.full(n, -1), np.zeros(n)
 
     def reset(self, mask: Any = None) -> None:
         """Forget the certified plans (of the cranes where ``mask`` is true)."""
@@ -459,34 +463,81 @@ class SafetyFilter:
 
     def filter_batch(self, s: ShieldState, actions: Any) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """:meth:`filter` for N cranes at once: the actions to execute (N, 4) and the
-        report's fields, each an array with a leading axis of N."""
-        n, k = s.n, len(BACKUPS)
+        report's fields, each an array with a leading axis of N. First the proposals alone
+        (with the held last action, for the excursion): where one is certified it passes,
+        and only the other cranes get the whole candidate search."""
+        n = s.n
         if len(self._plan) != n:
-            self._plan, self._excursion = np.full(n, -1), np.zeros(n)
+            self.reset_size(n)
         proposed = np.clip(np.asarray(actions, dtype=float).reshape(n, 4), -1.0, 1.0)
-        brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
-        zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         hold = np.clip(s.accel.T / self.scale, -1.0, 1.0)  # the last step's accelerations, held
-        # the largest step change of the action (|a - a_last|, normalized) a plan may make here
-        scale = JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)
-        allowed = np.clip(self.levels(s, raw=True) / scale, _JERKS[0], 2.0)
-        smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
-        candidates = np.stack(
-            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth, hold],
-            axis=1,
-        )
-        c = candidates.shape[1]
-        rows = np.repeat(candidates.reshape(-1, 4), k, axis=0)
-        reserve, margin, first = self._predict_rows(
-            s.take(np.repeat(np.arange(n), c * k)), rows * self.scale, np.tile(_FRACTIONS, n * c)
-        )
-        reserve, margin = reserve.reshape(n, c, k), margin.reshape(n, c, k)
+        reserve, margin, first = self._predict(s, np.stack([proposed, hold], axis=1))
         # the unmodelled excursion: the model's reserve now (the held accelerations' first
         # instant) above the measured one, remembered with EXCURSION_MEMORY_S
-        now = first.reshape(n, c, k)[:, -1, 0]
-        excursion = np.nan_to_num(np.maximum(now - s.measured_reserve, 0.0))
+        excursion = np.nan_to_num(np.maximum(first[:, 1, 0] - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
+        at_rest = self.levels(s, raw=True)
         level = np.minimum(self.threshold_n, self.levels(s) + self._excursion)
+        # the largest step change of the action (|a - a_last|, normalized) a plan may make here
+        allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
+        ok = reserve[:, 0] >= level[:, None]
+        passed = ok.any(axis=1) & (np.abs(proposed - hold).max(axis=1) <= allowed + 1e-9)
+        gentlest = np.argmax(ok, axis=1)
+        idx = np.arange(n)
+        executed, used = proposed.copy(), np.where(passed, gentlest, -1)
+        predicted, predicted_margin = reserve[idx, 0, gentlest], margin[idx, 0, gentlest]
+        replay, infeasible = np.zeros(n, bool), np.zeros(n, bool)
+        rest = np.flatnonzero(~passed)
+        if rest.size:
+            found = self._search(s.take(rest), proposed[rest], hold[rest], level[rest], allowed[rest], self._plan[rest])
+            executed[rest], used[rest], predicted[rest], predicted_margin[rest], replay[rest], infeasible[rest] = found
+        self._plan = used.copy()
+        correction = np.linalg.norm(executed - proposed, axis=1)
+        report = {
+            "intervened": correction > 0.0,
+            "proposed": proposed,
+            "executed": executed,
+            "correction": correction,
+            "predicted_reserve_n": predicted,
+            "predicted_margin_deg": np.degrees(predicted_margin),
+            "infeasible": infeasible,
+            "backup": np.array(_NAMES)[used],
+            "switch_time_s": np.where(replay | infeasible, 0.0, self.dt),
+            "replay": replay,
+            "level_n": level,
+        }
+        return executed, report
+
+    def _predict(self, s: ShieldState, candidates: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup:
+        reserve, margin and first-instant reserve, each (N, C, backups)."""
+        n, c, _ = candidates.shape
+        k = len(BACKUPS)
+        rows = np.repeat(candidates.reshape(-1, 4), k, axis=0)
+        out = self._predict_rows(s.take(np.repeat(np.arange(n), c * k)), rows * self.scale, np.tile(_FRACTIONS, n * c))
+        return tuple(x.reshape(n, c, k) for x in out)
+
+    def _search(
+        self,
+        s: ShieldState,
+        proposed: np.ndarray,
+        hold: np.ndarray,
+        level: np.ndarray,
+        allowed: np.ndarray,
+        plan: np.ndarray,
+    ) -> tuple[np.ndarray, ...]:
+        """The cranes whose proposal is not certified: the nearest certified candidate,
+        else the replayed backup, else the most stable candidate (module docstring).
+        Returns the executed actions, the backup used (-1: none), its predicted reserve
+        and margin, and the replay and infeasible flags."""
+        n, k = s.n, len(BACKUPS)
+        brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
+        zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
+        smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
+        candidates = np.stack(
+            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth], axis=1
+        )
+        reserve, margin, _ = self._predict(s, candidates)
         # each candidate's backup: the gentlest that certifies it, else the most stable
         ok = reserve >= level[:, None, None]
         backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
@@ -495,38 +546,21 @@ class SafetyFilter:
         certified = ok.any(axis=2) & (np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9)
         distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
         any_certified = certified.any(axis=1)
-        choice = np.where(certified[:, 0], 0, np.argmin(np.where(certified, distance, np.inf), axis=1))
+        choice = np.argmin(np.where(certified, distance, np.inf), axis=1)
         # nothing certified: the most stable (within FALLBACK_TIE_N), nearest to full braking
         tied = best >= best.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         to_brake = np.linalg.norm(candidates - brakes[-1][:, None], axis=2)
         choice = np.where(any_certified, choice, np.argmin(np.where(tied, to_brake, np.inf), axis=1))
         idx = np.arange(n)
         executed = candidates[idx, choice]
-        replay = ~any_certified & (self._plan >= 0)
-        if replay.any():  # the backup, braking at whichever fraction is now predicted safer
-            first_brake = 1 + len(_SCALES) + 4
-            strongest = np.argmax(best[:, first_brake : first_brake + k], axis=1)
-            step = allowed[:, None]
-            toward = hold + np.clip(np.stack(brakes, axis=1)[idx, strongest] - hold, -step, step)
-            executed = np.where(replay[:, None], toward, executed)
-        infeasible = ~any_certified & ~replay
-        used = np.where(any_certified, backup[idx, choice], np.where(replay, strongest if replay.any() else -1, -1))
-        self._plan = used.copy()
-        correction = np.linalg.norm(executed - proposed, axis=1)
-        report = {
-            "intervened": correction > 0.0,
-            "proposed": proposed,
-            "executed": executed,
-            "correction": correction,
-            "predicted_reserve_n": best[idx, choice],
-            "predicted_margin_deg": np.degrees(best_margin[idx, choice]),
-            "infeasible": infeasible,
-            "backup": np.array(_NAMES)[used],
-            "switch_time_s": np.where(any_certified, self.dt, 0.0),
-            "replay": replay,
-            "level_n": level,
-        }
-        return executed, report
+        replay = ~any_certified & (plan >= 0)
+        # a replay: the backup, braking at whichever fraction is now predicted safer
+        first_brake = 1 + len(_SCALES) + 4
+        strongest = np.argmax(best[:, first_brake : first_brake + k], axis=1)
+        executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, strongest], executed)
+        chosen = np.where(replay, first_brake + strongest, choice)
+        used = np.where(any_certified, backup[idx, choice], np.where(replay, strongest, -1))
+        return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay
 
 
 @runtime_checkable
@@ -587,4 +621,68 @@ class StabilityShield(gym.Wrapper):
         executed, report = self.shield.filter(state, self.base.payload_mass, a)
         obs, reward, terminated, truncated, info = self.env.step(executed.astype(np.float32))
         info["shield"] = report.as_dict()
+        return obs, reward, terminated, truncated, info
+
+
+class VectorStabilityShield(gym.vector.VectorWrapper):
+    """:class:`StabilityShield` for the fast vector env (``MobileBoomCraneFast-v0`` and
+    its double-pendulum twin): every env's action filtered in one batch
+    (:meth:`SafetyFilter.filter_batch`), from the reduced model's state; ``info["shield"]``
+    holds the report's fields as arrays with a leading axis of N. Each env's certified
+    plan is forgotten when it resets (a ``reset_mask`` reset, or the env's own next-step
+    autoreset).
+
+    >>> import gymnasium, crane_gym
+    >>> envs = VectorStabilityShield(gymnasium.make_vec("MobileBoomCraneFast-v0", num_envs=3, vectorization_mode="vector_entry_point"))
+    >>> obs, info = envs.reset(seed=0)
+    >>> obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+    >>> info["shield"]["intervened"].shape
+    (3,)
+    """
+
+    def __init__(
+        self,
+        env: gym.vector.VectorEnv,
+        threshold_n: float = DEFAULT_THRESHOLD_N,
+        recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
+    ) -> None:
+        super().__init__(env)
+        base = env.unwrapped
+        if not all(hasattr(base, name) for name in ("crane", "params", "limits", "dt")):
+            raise TypeError(f"VectorStabilityShield needs the fast crane vector env, got {type(base).__name__}")
+        self.base = base
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction)
+        self.shield.reset_size(self.num_envs)
+        self._ended = np.zeros(self.num_envs, dtype=bool)
+
+    def reset(self, *, seed: Any = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        mask = None if options is None else options.get("reset_mask")
+        self.shield.reset(mask)
+        self._ended = np.zeros(self.num_envs, dtype=bool) if mask is None else self._ended & ~np.asarray(mask)
+        return self.env.reset(seed=seed, options=options)
+
+    def state(self) -> ShieldState:
+        """The filter's view of every env: the reduced model's drive, swing and wheel loads."""
+        crane = self.base.crane
+        d, readout = crane.drive, crane.readout()
+        swing = readout.swing
+        segments = 2 if self.base.params.is_double else 1
+        angles = np.stack([np.stack([swing[k + 4 * j] for j in range(segments)]) for k in range(4)])
+        return ShieldState(
+            *(np.array(getattr(d, f), dtype=float) for f in ("v", "gamma", "beta", "beta_dot", "alpha", "alpha_dot")),
+            np.stack([d.v_dot, d.gamma_dot, d.beta_ddot, d.alpha_ddot]).astype(float),
+            angles,
+            np.array(crane.payload_mass, dtype=float),
+            readout.loads.reserves.min(axis=0),
+        )
+
+    def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != (self.num_envs, 4) or not np.all(np.isfinite(a)):
+            raise UserError(f"actions: expected ({self.num_envs}, 4) finite values, got shape {a.shape}")
+        executed, report = self.shield.filter_batch(self.state(), a)
+        obs, reward, terminated, truncated, info = self.env.step(executed.astype(np.float32))
+        self.shield.reset(self._ended)  # those envs were reset by this step (next-step autoreset)
+        self._ended = np.asarray(terminated | truncated) if self.base.autoreset else np.zeros(self.num_envs, bool)
+        info["shield"] = report
         return obs, reward, terminated, truncated, info

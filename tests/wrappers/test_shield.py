@@ -10,7 +10,7 @@ import pytest
 import crane_gym  # noqa: F401  (registers the ids)
 from crane_gym.experiments.policies import scripted as load_policy
 from crane_gym.wrappers import StabilityShield
-from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import BACKUPS, DEFAULT_THRESHOLD_N, ShieldState
 
 DANGER = {"payload_mass": 2.2, "alpha": 0.1, "beta": 0.0, "heading": 0.0}  # limit ~2.4 kg here at rest
 #: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 60 N of
@@ -36,7 +36,7 @@ def test_a_safe_action_passes_unchanged():
     _, _, _, _, info = env.step(action)
     report = info["shield"]
     assert not report["intervened"] and report["correction"] == 0.0
-    assert report["predicted_reserve_n"] >= DEFAULT_THRESHOLD_N
+    assert report["predicted_reserve_n"] >= report["level_n"] == DEFAULT_THRESHOLD_N
     np.testing.assert_array_equal(report["executed"], action.astype(float))
     assert set(report) == {
         "intervened",
@@ -46,7 +46,12 @@ def test_a_safe_action_passes_unchanged():
         "predicted_reserve_n",
         "predicted_margin_deg",
         "infeasible",
+        "backup",
+        "switch_time_s",
+        "replay",
+        "level_n",
     }
+    assert report["backup"] in BACKUPS and report["switch_time_s"] == env.unwrapped.dt and not report["replay"]
 
 
 @pytest.mark.parametrize("action", [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]], ids=["full-throttle", "hard-slew"])
@@ -106,10 +111,10 @@ def test_predicted_swing_solves_the_linear_pendulum(pendulum):
     env = StabilityShield(gymnasium.make(env_id))
     env.reset(seed=0, options={"payload_mass": 1.0, "alpha": 0.8, "beta": 0.0, "heading": 0.0})
     shield, p = env.shield, env.unwrapped.params
-    state = env.unwrapped.crane_state()
+    state = ShieldState.from_crane_state(env.unwrapped.crane_state(), 1.0, p.is_double)
     t = shield.dt * np.r_[1:60:2][:, None]
     accel = np.where(t < 0.7, 1.5, -0.8) * np.ones((1, 1))
-    phi = shield._swing(state, 1.0, t, (accel, np.zeros_like(accel)))[0][:, :, 0]
+    phi = shield._swing(state, t, (accel, np.zeros_like(accel)))[0][:, :, 0]
 
     if p.is_double:
         mu = 1.0 / p.m1
@@ -121,8 +126,8 @@ def test_predicted_swing_solves_the_linear_pendulum(pendulum):
         k, b = np.array([[p.g / p.l]]), np.array([-1.0 / p.l])
     n = k.shape[0]
     y = np.zeros(2 * n)
-    y[:n] = [state.phi, state.phi2][:n]
-    y[n:] = [state.phi_dot, state.phi2_dot][:n]
+    y[:n] = state.swing[0, :, 0]
+    y[n:] = state.swing[2, :, 0]
     h, now, expected = 1e-3, 0.0, []
     for t_k, a_k in zip(t[:, 0], accel[:, 0], strict=True):  # a_k holds over the interval ending at t_k
 
@@ -161,6 +166,8 @@ def test_batched_prediction_equals_one_by_one_and_is_deterministic():
 def test_bad_thresholds_are_rejected(threshold):
     with pytest.raises(ValueError, match="threshold_n"):
         StabilityShield(gymnasium.make("MobileBoomCrane-v0"), threshold_n=threshold)
+    with pytest.raises(ValueError, match="recovery_fraction"):
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recovery_fraction=1.0 if threshold != "3" else "0.1")
 
 
 def test_only_crane_envs_and_finite_actions():
@@ -234,3 +241,134 @@ def test_configs_are_validated(tmp_path):
         path.write_text(text + "\n")
         with pytest.raises(ConfigError, match=field.replace("[", r"\[").replace("]", r"\]")):
             load_config(CalibrationConfig, path)
+
+
+# ---------------------------------------------------------------------- shield v2
+@pytest.mark.parametrize("pendulum", ["single", "double"])
+def test_a_crane_at_rest_is_never_refused(pendulum):
+    """Every default start (heavy payloads, many below the buffer): the zero action at
+    rest passes unchanged and nothing is infeasible."""
+    env_id = "MobileBoomCrane-v0" if pendulum == "single" else "MobileBoomCraneDoublePendulum-v0"
+    env = StabilityShield(gymnasium.make(env_id, payload_mass_range=(1.5, 2.5)))
+    below = 0
+    for seed in range(60):
+        env.reset(seed=seed)
+        *_, info = env.step(np.zeros(4, np.float32))
+        report = info["shield"]
+        assert not report["intervened"] and not report["infeasible"], (seed, report)
+        below += report["level_n"] < env.shield.threshold_n
+    assert below > 0  # the test does reach poses below the buffer
+
+
+def test_a_start_below_the_buffer_moves_instead_of_freezing():
+    """A heavy payload with the boom to the side (reserve at rest below the buffer): a
+    gentle slew back over the cart is let through (the level follows the pose), and the
+    crane ends with more reserve than it started with."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env.reset(seed=0, options={"payload_mass": 2.0, "alpha": 0.6, "beta": 0.6 * math.pi, "heading": 0.0})
+    *_, first = env.step(np.zeros(4, np.float32))
+    assert first["shield"]["level_n"] < env.shield.threshold_n
+    moved = 0
+    for _ in range(72):
+        *_, info = env.step(np.array([0.0, 0.0, 0.3, 0.0], np.float32))
+        moved += not info["shield"]["intervened"]
+        assert not info["shield"]["infeasible"]
+    assert moved > 36 and info.get("termination_reason") != "bucking"
+    assert info["shield"]["level_n"] > first["shield"]["level_n"]
+
+
+def test_a_light_payload_is_left_alone_by_a_smooth_policy():
+    """zv-half with a 0.2-0.4 kg payload: the shield changes under 5% of its actions."""
+    from crane_gym.experiments.policies import make
+    from crane_gym.experiments.rollout import play
+
+    steps = interventions = 0
+    for seed in range(3):
+        env, policy = make("zv-half", "single", DEFAULT_THRESHOLD_N, {"payload_mass_range": (0.2, 0.4)}, seed)
+        episode = play(env, policy, seed)
+        steps, interventions = steps + episode.steps, interventions + episode.interventions
+    assert interventions <= 0.05 * steps
+
+
+def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
+    """The closed-form worst pull of a pendulum of amplitude A (tension up to
+    m g (3 - 2 cos A) anywhere in the cone) against brute force: the payload at every
+    angle of a swing of amplitude A in many planes, pulling with its tension at that
+    angle, m g (3 cos th - 2 cos A) (a pivot at rest). The bound is below every sample, for
+    a small swing within 10 N of the worst (wide swings: far below, as it pairs the
+    tension at the bottom with the direction at the edge of the cone, which no swing does
+    at once); at A = 0 it is the reserve at rest."""
+    from crane_gym.stability.geometry import configuration
+
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    shield, p = env.shield, env.unwrapped.params
+    m, g = 2.0, shield.model.gravity
+    zero = (np.zeros((1, 1)),) * 3
+    for alpha, beta in ((0.5, math.pi / 2), (0.9, 0.3), (0.2, math.pi)):
+        nominal = configuration(p, np.full((1, 1), alpha), np.full((1, 1), beta), xp=np)
+        rest = min(shield.model.holding_loads(configuration(p, alpha, beta, xp=math), m))
+        assert shield._cone_reserves(nominal, np.array([m]), (zero, zero), zero, np.zeros(1))[0] == pytest.approx(rest)
+        for amplitude in (0.3, 0.8, 1.5):
+            bound = shield._cone_reserves(nominal, np.array([m]), (zero, zero), zero, np.array([amplitude]))[0]
+            th = np.linspace(-amplitude, amplitude, 41)[:, None]
+            az = np.linspace(0, math.pi, 24, endpoint=False)[None]
+            phi, theta = np.arcsin(np.sin(th) * np.cos(az)), np.arcsin(np.sin(th) * np.sin(az))
+            config = configuration(p, np.full_like(phi, alpha), np.full_like(phi, beta), phi, theta, xp=np)
+            tip, payload = config.tip, config.positions[2]
+            u = [(payload[k] - tip[k]) / p.l for k in range(3)]
+            tension = 9.81 * (3 * np.cos(th) - 2 * np.cos(amplitude)) * np.ones_like(phi)
+            pulls = (tuple(g[k] - tension * u[k] for k in range(3)),)  # m (g - a) = T u
+            sampled = np.min(shield.model.holding_loads(config, m, (zero, zero, *pulls)))
+            assert bound <= sampled + 1e-9, (alpha, beta, amplitude, bound, sampled)
+            if amplitude < 0.5:  # small swings: close to the worst
+                assert bound > sampled - 10.0, (alpha, beta, amplitude, bound, sampled)
+
+
+def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees():
+    """filter_batch over several cranes = filter on each; the fast vector env's shield
+    filters its envs as the single-crane filter does on the same states."""
+    from crane_gym.wrappers import SafetyFilter, VectorStabilityShield
+
+    envs = VectorStabilityShield(
+        gymnasium.make_vec(
+            "MobileBoomCraneFast-v0", num_envs=5, vectorization_mode="vector_entry_point", payload_mass_range=(1.5, 2.5)
+        )
+    )
+    envs.reset(seed=7)
+    rng = np.random.default_rng(0)
+    for _ in range(15):
+        *_, info = envs.step(rng.uniform(-1, 1, (5, 4)))
+    state, actions = envs.state(), rng.uniform(-1, 1, (5, 4))
+    batch = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt)
+    executed, report = batch.filter_batch(state, actions)
+    for i in range(5):
+        one = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt)
+        e, r = one.filter_batch(state.take(np.array([i])), actions[i : i + 1])
+        np.testing.assert_allclose(e[0], executed[i], atol=1e-9)
+        assert r["predicted_reserve_n"][0] == pytest.approx(report["predicted_reserve_n"][i], abs=1e-6)
+        assert r["backup"][0] == report["backup"][i]
+    assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (5,)
+    with pytest.raises(ValueError, match="actions"):
+        envs.step(np.zeros((4, 4)))
+    with pytest.raises(TypeError, match="fast crane vector env"):
+        VectorStabilityShield(gymnasium.make_vec("CartPole-v1", num_envs=2))
+
+
+def test_nothing_certified_replays_the_backup_of_the_last_plan():
+    """After a certified step, a proposal nothing certifies makes the filter brake (the
+    backup of the last plan, ``replay``), not go infeasible; after ``reset`` there is no
+    plan to replay."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env.reset(seed=0, options=SIDE["single"])
+    for _ in range(3):
+        *_, info = env.step(np.array([0.2, 0.0, 0.0, 0.0], np.float32))
+        assert not info["shield"]["intervened"]
+    shield, base = env.shield, env.unwrapped
+    shield.threshold_n, shield.recovery_fraction = 9999.0, 0.0  # now nothing can certify
+    state = base.crane_state()
+    executed, report = shield.filter(state, base.payload_mass, np.ones(4))
+    assert report.replay and not report.infeasible and report.switch_time_s == 0.0
+    assert executed[0] < 0.0  # braking the drive
+    shield.reset()
+    _, report = shield.filter(state, base.payload_mass, np.ones(4))
+    assert report.infeasible and not report.replay
