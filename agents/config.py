@@ -11,6 +11,7 @@ from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
 from crane_gym.params import PENDULUMS
+from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 from crane_gym.tasks import RewardWeights
 
 RESIDUALS = ("none", *BASELINES)
@@ -68,7 +69,7 @@ class TrainConfig:
     pendulum: str = "single"
     fast: bool = False  #: train on the batched fast env (``MobileBoomCraneFast-v0``), n_envs in one process
     shield: bool = False  #: train through the stability shield
-    shield_threshold_n: float = 50.0  #: its holding-load buffer [N]
+    shield_threshold_n: float = DEFAULT_THRESHOLD_N  #: its holding-load buffer [N]
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -119,10 +120,6 @@ class TrainConfig:
         as_int(self.seed, "seed", 0)
         as_int(self.n_envs, "n_envs")
         as_int(self.torch_threads, "torch_threads")
-        if self.fast and self.shield:
-            raise ConfigError(
-                "shield", "the stability shield wraps the PyBullet env only: fast: true needs shield: false"
-            )
         if self.fast and self.residual != "none":
             raise ConfigError("residual", "the residual wrapper runs per PyBullet env: fast: true needs residual: none")
         for name in ("eval_freq", "checkpoint_freq"):

@@ -60,8 +60,8 @@ def env_factory(cfg: TrainConfig):
 
 
 def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | None = None) -> Any:
-    """``num_envs`` fast envs of ``cfg`` in one batch (``MobileBoomCraneFastVecEnv``) as an
-    SB3 VecEnv (:class:`~crane_gym.wrappers.sb3_vec_env.SB3VecEnvAdapter`, with
+    """``num_envs`` fast envs of ``cfg`` in one batch (``MobileBoomCraneFastVecEnv``, through
+    :class:`~crane_gym.wrappers.VectorStabilityShield` with ``cfg.shield``) as an SB3 VecEnv (:class:`~crane_gym.wrappers.sb3_vec_env.SB3VecEnvAdapter`, with
     ``VecMonitor``), env i seeded ``seed + i``."""
     import gymnasium
     from stable_baselines3.common.vec_env import VecMonitor
@@ -76,6 +76,10 @@ def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | Non
         autoreset=False,
         **cfg.env_kwargs,
     )
+    if cfg.shield:  # every env's action through the batched shield (issue 13)
+        from crane_gym.wrappers import VectorStabilityShield
+
+        envs = VectorStabilityShield(envs, cfg.shield_threshold_n)
     venv = SB3VecEnvAdapter(envs)
     venv.seed(seed)
     if monitor is not None:

@@ -46,8 +46,8 @@ class Episode:
     payload_mass: float  #: [kg]
     interventions: int = 0  #: steps at which the stability shield changed the action
     infeasible: int = 0  #: steps at which the shield found no predicted-safe action
-    longest_infeasible: int = 0  #: the longest run of consecutive infeasible steps
     model: int = 0  #: which of a policy's models played it (one per training seed)
+    longest_infeasible: int = 0  #: the longest run of consecutive infeasible steps
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:

@@ -26,7 +26,8 @@ class SB3VecEnvAdapter(VecEnv):
     first new observation, with the last one in ``infos[i]["terminal_observation"]``,
     ``infos[i]["TimeLimit.truncated"]`` (truncated and not terminated) as SB3 expects, and
     ``is_success`` and ``termination_reason``. Each info also carries the entries
-    ``info_keys`` of the vector info as Python scalars.
+    ``info_keys`` of the vector info as Python scalars, and behind
+    :class:`~crane_gym.wrappers.VectorStabilityShield` its env's ``shield`` report.
 
     >>> import gymnasium, crane_gym
     >>> envs = gymnasium.make_vec("MobileBoomCraneFast-v0", num_envs=4, vectorization_mode="vector_entry_point", autoreset=False)
@@ -80,6 +81,10 @@ class SB3VecEnvAdapter(VecEnv):
         ]
         if not columns:
             infos = [{} for _ in range(self.num_envs)]
+        if "shield" in info:  # VectorStabilityShield's report, one dict per env as StabilityShield's
+            report = info["shield"]
+            for i, row in enumerate(infos):
+                row["shield"] = {k: (v[i] if np.ndim(v) > 1 else np.asarray(v)[i].item()) for k, v in report.items()}
         if dones.any():
             done = np.flatnonzero(dones)
             for i in done:

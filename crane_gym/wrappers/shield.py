@@ -15,18 +15,31 @@ the wheels away from that edge carry (``StabilityModel.holding_loads``; checked 
 the simulated tyre forces at rest in ``tests/wrappers/test_shield.py``). A plan is
 certified when its predicted worst *holding-load reserve* stays at or above the level
 
-    L = min(threshold_n, max(FLOOR_N, R_rest - recovery_drop_n))
+    L = min(threshold_n, max(FLOOR_N, (1 - recovery_fraction) R_rest) + E)
 
-with R_rest the reserve of the current pose at rest (payload hanging still). Far from
-tipping this is the buffer ``threshold_n``; in a pose whose reserve at rest is below
-the buffer (half the env's heavy-payload starts), a plan may lower the reserve by at most
-``recovery_drop_n`` below that pose's own: a barrier-style condition under which a crane
-at rest is never refused (the zero action keeps R_rest exactly), gentle motion is allowed
-and motion that would dig deeper toward tipping is not. The reserve and not the angle:
-what the prediction leaves out (the tyre springs' dynamic response, the bodies'
-rotational inertia) moves wheel loads by newtons, and the same newtons are a few degrees
-of margin with the centre of mass high and many with it low (results/shield/README.md).
-The worst force-angle margin is reported alongside, in degrees.
+with R_rest the reserve of the current pose at rest (payload hanging still) and E the
+unmodelled excursion below. Far from tipping this is the buffer ``threshold_n``; in a
+pose whose reserve at rest is below the buffer (half the env's heavy-payload starts) a
+plan may lower the reserve by at most a fraction of that pose's own: a barrier-style
+condition under which a crane at rest is never refused (the zero action keeps R_rest
+exactly), gentle motion is allowed, and motion that would dig deeper toward tipping is
+not. The reserve and not the angle: what the prediction leaves out moves wheel loads by
+newtons, and the same newtons are a few degrees of margin with the centre of mass high
+and many with it low (results/shield/README.md). The worst force-angle margin is
+reported alongside, in degrees.
+
+What the prediction leaves out, and how the filter covers it:
+
+* **Ringing on the tyre springs.** A step change of the action rings the crane on its
+  springs, and changes at every step (a random policy's) pump that ringing far beyond
+  one kick, worst on three wheels. So the action may change by at most
+  R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) per step (normalized, largest
+  component; at least 0.1): a light payload far from tipping moves freely, a heavy one
+  near tipping only smoothly; the proposal reached by such steps is a candidate.
+* **The excursion E**: where the measured reserve (the simulated wheel loads, the
+  reduced model's in the fast env) is below the model's for the current state, the
+  difference is added to the level and forgotten with time constant
+  ``EXCURSION_MEMORY_S``.
 
 The prediction, from a :class:`ShieldState` (one crane or a batch, each with its own
 candidates and backups, all in one set of numpy calls):
@@ -60,16 +73,22 @@ candidates and backups, all in one set of numpy calls):
 
 The buffer covers what remains: ``crane-gym shield-calibrate`` picks the smallest with no
 bucking on calibration seeds and checks it on held-out seeds (``results/shield/``).
+:class:`VectorStabilityShield` filters the fast vector env the same way, all envs in one
+batch.
 
-Candidates, each predicted under every backup in one batch: the proposed action, it
+Filtering, batched over cranes: first each proposal alone (and the last action held,
+for E); a certified proposal within the step limit passes unchanged. Only for the
+others, the candidates, each predicted under every backup in one batch: the proposal
 scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at full
-limits, and the zero action. The proposal passes unchanged when some backup certifies
-it; else the nearest certified candidate (Euclidean, normalized actions) is executed;
-else the backup of the last certified plan is replayed (``replay``); only when there is
-none either (the first step, or after an uncertified step) is the most stable
-candidate executed (among those within ``FALLBACK_TIE_N`` of it, the one nearest to
-full braking) with ``infeasible`` set. Which backup certified the executed plan and
-when it takes over (``switch_time_s``: one control step, 0 for a replay) are reported.
+limits, the zero action, and the proposal reached from the last action by steps of
+0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
+normalized actions) is executed; if none is certified, the backup of the last
+certified plan is *replayed* (braking, at whichever of the two fractions is now
+predicted safer; ``replay``); only when there is no plan either (the first step, or
+after an infeasible one) is the most stable candidate executed (among those within
+``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
+Which backup certified the executed plan (the gentlest that does) and when it takes
+over (``switch_time_s``: one control step; 0 for a replay) are reported.
 
 Which action a learner sees: stable-baselines3 stores the action its policy proposed
 (the wrapper sits inside the env), so PPO learns as if its action had been executed
@@ -101,7 +120,7 @@ from crane_gym.stability.swing import double_pendulum_modes
 
 #: Holding-load reserve [N] the filter keeps far from tipping (``L`` in the module
 #: docstring): chosen by ``crane-gym shield-calibrate`` (results/shield/README.md).
-DEFAULT_THRESHOLD_N = 50.0
+DEFAULT_THRESHOLD_N = 20.0
 #: The fraction of the current pose's reserve at rest by which a plan may lower the
 #: reserve where that is below the buffer (``L`` in the module docstring).
 DEFAULT_RECOVERY_FRACTION = 0.2
@@ -124,6 +143,8 @@ EXCURSION_MEMORY_S = 1.0
 #: heavier the load (module docstring).
 JERK_N_PER_KG = 45.0
 JERK_MASS_KG = 0.3
+#: The switch to a backup may change the action by this many times the allowed step.
+BACKUP_JERK = 3.0
 #: Double pendulum, beyond ``SWING_MAX``: the cone bound's pull of hook and payload
 #: together, multiplied by this for the lower segment's whip.
 DOUBLE_WHIP = 2.0
@@ -480,8 +501,9 @@ class SafetyFilter:
         level = np.minimum(self.threshold_n, self.levels(s) + self._excursion)
         # the largest step change of the action (|a - a_last|, normalized) a plan may make here
         allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
-        ok = reserve[:, 0] >= level[:, None]
-        passed = ok.any(axis=1) & (np.abs(proposed - hold).max(axis=1) <= allowed + 1e-9)
+        smooth = self._smooth(s, proposed[:, None], hold, allowed)[:, 0]  # (N, backups)
+        ok = (reserve[:, 0] >= level[:, None]) & smooth
+        passed = ok.any(axis=1)
         gentlest = np.argmax(ok, axis=1)
         idx = np.arange(n)
         executed, used = proposed.copy(), np.where(passed, gentlest, -1)
@@ -517,6 +539,26 @@ class SafetyFilter:
         out = self._predict_rows(s.take(np.repeat(np.arange(n), c * k)), rows * self.scale, np.tile(_FRACTIONS, n * c))
         return tuple(x.reshape(n, c, k) for x in out)
 
+    def _smooth(self, s: ShieldState, candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
+        """(N, C, backups): whether a plan keeps every step change of the action within
+        ``allowed`` (N,): from the last action to the candidate (N, C, 4), and from it to
+        its backup's braking action after the step (so a replayed backup is itself a
+        step within the limit, executed exactly as certified)."""
+        lim, dt = self.limits, self.dt
+        rates = (s.v, s.beta_dot, s.alpha_dot)
+        caps = (lim.speed_max, lim.slew_rate_max, lim.luff_rate_max)
+        jumps = []
+        for f in _FRACTIONS:
+            to_backup = np.abs(candidates[..., 1])  # the backup holds the steering
+            for j, (rate, cap) in zip((0, 2, 3), zip(rates, caps, strict=True), strict=True):
+                after = np.clip(rate[:, None] + candidates[..., j] * self.scale[j] * dt, -cap, cap)
+                brake = -np.clip(after / (self.scale[j] * dt), -f, f)
+                to_backup = np.maximum(to_backup, np.abs(brake - candidates[..., j]))
+            jumps.append(to_backup)
+        first = np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9
+        to_backup = np.stack(jumps, axis=2) <= BACKUP_JERK * allowed[:, None, None] + 1e-9
+        return first[..., None] & to_backup
+
     def _search(
         self,
         s: ShieldState,
@@ -530,7 +572,7 @@ class SafetyFilter:
         else the replayed backup, else the most stable candidate (module docstring).
         Returns the executed actions, the backup used (-1: none), its predicted reserve
         and margin, and the replay and infeasible flags."""
-        n, k = s.n, len(BACKUPS)
+        n, _k = s.n, len(BACKUPS)
         brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
@@ -539,11 +581,11 @@ class SafetyFilter:
         )
         reserve, margin, _ = self._predict(s, candidates)
         # each candidate's backup: the gentlest that certifies it, else the most stable
-        ok = reserve >= level[:, None, None]
+        ok = (reserve >= level[:, None, None]) & self._smooth(s, candidates, hold, allowed)
         backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
         best = np.take_along_axis(reserve, backup[..., None], axis=2)[..., 0]
         best_margin = np.take_along_axis(margin, backup[..., None], axis=2)[..., 0]
-        certified = ok.any(axis=2) & (np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9)
+        certified = ok.any(axis=2)
         distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
         any_certified = certified.any(axis=1)
         choice = np.argmin(np.where(certified, distance, np.inf), axis=1)
@@ -554,12 +596,11 @@ class SafetyFilter:
         idx = np.arange(n)
         executed = candidates[idx, choice]
         replay = ~any_certified & (plan >= 0)
-        # a replay: the backup, braking at whichever fraction is now predicted safer
-        first_brake = 1 + len(_SCALES) + 4
-        strongest = np.argmax(best[:, first_brake : first_brake + k], axis=1)
-        executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, strongest], executed)
-        chosen = np.where(replay, first_brake + strongest, choice)
-        used = np.where(any_certified, backup[idx, choice], np.where(replay, strongest, -1))
+        # a replay: the certified plan's backup, braking at its fraction
+        plan = np.maximum(plan, 0)
+        executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, plan], executed)
+        chosen = np.where(replay, 1 + len(_SCALES) + 4 + plan, choice)
+        used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
         return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay
 
 

@@ -40,7 +40,6 @@ def test_committed_train_configs_load(path):
         ({"residual_actions": ["accel", "accel"]}, "residual_actions"),
         ({"reward_weights": {"speed": 1.0}}, "reward_weights.speed"),
         ({"fast": 1}, "fast"),
-        ({"fast": True, "residual": "none", "shield": True}, "shield"),
         ({"fast": True, "residual": "zv"}, "residual"),
         ({"torch_threads": 0}, "torch_threads"),
     ],
@@ -357,3 +356,23 @@ def test_full_action_training_on_the_fast_env_plays_in_pybullet(tmp_path):
     assert report["training_success_reached_at_steps"] == int(rows[0]["timesteps"])
     assert report["training_success_reached_at_s"] is not None and report["timesteps"] == 1024
     assert train.report(tmp_path, level=1.01)["training_success_reached_at_steps"] is None
+
+
+def test_full_action_training_through_the_batched_shield(tmp_path):
+    """``fast: true`` with ``shield: true``: every env's action through
+    ``VectorStabilityShield``; the safety statistics count its interventions."""
+    cfg = load_train_config("configs/train/ppo_full.yaml").replace(
+        shield=True,
+        total_timesteps=256,
+        n_envs=8,
+        eval_freq=0,
+        checkpoint_freq=0,
+        ppo={"n_steps": 32, "batch_size": 128, "n_epochs": 1},
+    )
+    summary = train.train(cfg, tmp_path, "test", progress=False)
+    assert summary["timesteps"] == 256
+    venv = train.make_venv(cfg, 2, 0)
+    venv.reset()
+    _, _, _, infos = venv.step(np.ones((2, 4), np.float32))
+    assert {"intervened", "executed", "backup", "replay"} <= set(infos[0]["shield"])
+    assert isinstance(infos[0]["shield"]["intervened"], bool) and infos[0]["shield"]["executed"].shape == (4,)

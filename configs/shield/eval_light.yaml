@@ -1,0 +1,9 @@
+# crane-gym shield-eval-all --config configs/shield/eval_light.yaml --out-dir results/shield/light
+# A light payload: how often the shield changes a random policy's actions, and the
+# planners' with it.
+policies: [random, zv, zv-half]
+pendulums: [single, double]
+episodes: 50
+payload_mass: [0.2, 0.4]  # kg
+seed: 100000
+threshold_n: 20.0       # as configs/shield/eval.yaml
