@@ -11,8 +11,8 @@ from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 from crane_gym.tasks import RewardWeights
+from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
 
 RESIDUALS = ("none", *BASELINES)
 

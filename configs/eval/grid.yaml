@@ -14,6 +14,6 @@ regimes:
   ood: {payload_mass: [2.5, 3.5], crane: configs/crane/lab_long_cable.yaml}   # heavier than trained, cable 20% longer
 episodes: 100              # per cell and per training seed
 seed: 200000               # clear of the training (0..) and shield (0.., 10000.., 100000..) seeds
-threshold_n: 50.0          # the calibrated buffer (results/shield/calibration.json)
+threshold_n: 20.0          # the shield v2 buffer (results/shield/README.md)
 gifs: 2                    # seeds recorded (results/gifs), shield off and on, single nominal: where gif_policy bucks unshielded first
 gif_policy: PPO full action

@@ -10,4 +10,4 @@ regimes:
   nominal: {payload_mass: [0.5, 2.5]}
 episodes: 20
 seed: 200000
-threshold_n: 50.0
+threshold_n: 20.0

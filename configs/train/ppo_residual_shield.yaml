@@ -4,7 +4,7 @@
 # luff accelerations: executed = clip(zv_half + 0.3 * ppo, -1, 1) (agents/envs.py).
 pendulum: single
 shield: true
-shield_threshold_n: 50.0   # the calibrated buffer (results/shield/calibration.json)
+shield_threshold_n: 50.0   # the buffer of the shield this residual agent was trained through (v1)
 residual: zv-half
 residual_scale: 0.3
 residual_actions: [accel, slew_accel, luff_accel]

@@ -145,9 +145,6 @@ JERK_N_PER_KG = 45.0
 JERK_MASS_KG = 0.3
 #: The switch to a backup may change the action by this many times the allowed step.
 BACKUP_JERK = 3.0
-#: Double pendulum, beyond ``SWING_MAX``: the cone bound's pull of hook and payload
-#: together, multiplied by this for the lower segment's whip.
-DOUBLE_WHIP = 2.0
 #: Control steps between the rollout's samples after the first step.
 STRIDE = 2
 #: The backups: name and the fraction of the acceleration limits each brakes with.
@@ -384,7 +381,7 @@ class SafetyFilter:
         terms = self.model.axis_terms(nominal, mass, (*bodies, *([neutral] * swung)))
         g_norm = math.sqrt(sum(c * c for c in g))
         down = tuple(c / g_norm for c in g)
-        pull = (mass + p.m1) * DOUBLE_WHIP if p.is_double else mass
+        pull = mass + p.m1 if p.is_double else mass
         pull = pull * (3.0 - 2.0 * np.cos(amplitude))
         pull = pull * (g_norm + np.sqrt(a_tip[0] ** 2 + a_tip[1] ** 2 + a_tip[2] ** 2))
         tip = nominal.tip

@@ -260,21 +260,22 @@ def test_a_crane_at_rest_is_never_refused(pendulum):
     assert below > 0  # the test does reach poses below the buffer
 
 
-def test_a_start_below_the_buffer_moves_instead_of_freezing():
-    """A heavy payload with the boom to the side (reserve at rest below the buffer): a
-    gentle slew back over the cart is let through (the level follows the pose), and the
-    crane ends with more reserve than it started with."""
+def test_a_start_below_the_buffer_is_never_refused_rest_nor_driven_deeper():
+    """A heavy payload with the boom to the side (reserve at rest below the buffer): at
+    rest the zero action passes; a proposed slew back over the cart is let through only
+    as a creep (the switch to braking must stay within the allowed step), never
+    infeasible, never bucking, and the level (the pose's reserve) does not fall."""
     env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
-    env.reset(seed=0, options={"payload_mass": 2.0, "alpha": 0.6, "beta": 0.6 * math.pi, "heading": 0.0})
+    env.reset(seed=0, options={"payload_mass": 2.4, "alpha": 0.5, "beta": 0.6 * math.pi, "heading": 0.0})
     *_, first = env.step(np.zeros(4, np.float32))
-    assert first["shield"]["level_n"] < env.shield.threshold_n
-    moved = 0
+    assert not first["shield"]["intervened"] and first["shield"]["level_n"] < env.shield.threshold_n
+    start = env.unwrapped.crane_state().beta
     for _ in range(72):
         *_, info = env.step(np.array([0.0, 0.0, 0.3, 0.0], np.float32))
-        moved += not info["shield"]["intervened"]
         assert not info["shield"]["infeasible"]
-    assert moved > 36 and info.get("termination_reason") != "bucking"
-    assert info["shield"]["level_n"] > first["shield"]["level_n"]
+        assert info["shield"]["level_n"] >= first["shield"]["level_n"] - 1e-6
+    assert info.get("termination_reason") != "bucking"
+    assert env.unwrapped.crane_state().beta > start  # it creeps the right way
 
 
 def test_a_light_payload_is_left_alone_by_a_smooth_policy():
