@@ -6,4 +6,4 @@ pendulums: [single, double]
 episodes: 50
 payload_mass: [0.2, 0.4]  # kg
 seed: 100000
-threshold_n: 20.0       # as configs/shield/eval.yaml
+threshold_n: 20.0

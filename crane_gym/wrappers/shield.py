@@ -627,7 +627,7 @@ class StabilityShield(gym.Wrapper):
     >>> obs, info = env.reset(seed=0)
     >>> obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
     >>> sorted(info["shield"])[:3]
-    ['correction', 'executed', 'infeasible']
+    ['backup', 'correction', 'executed']
     >>> env.close()
     """
 

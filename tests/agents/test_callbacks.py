@@ -30,7 +30,8 @@ class Checked(StoreExecutedActions):
 
         assert super()._on_step()
         infos, actions = self.locals["infos"], self.locals["actions"]
-        np.testing.assert_array_equal(actions, [info["shield"]["executed"] for info in infos])
+        executed = np.array([info["shield"]["executed"] for info in infos], dtype=actions.dtype)  # the buffer dtype
+        np.testing.assert_array_equal(actions, executed)
         _, log_prob, _ = self.model.policy.evaluate_actions(self.locals["obs_tensor"], th.as_tensor(actions))
         np.testing.assert_allclose(self.locals["log_probs"].numpy(), log_prob.detach().numpy(), rtol=1e-6)
         self.steps += 1
