@@ -1,7 +1,6 @@
 # crane-gym shield-eval-all --config configs/shield/eval_light.yaml --out-dir results/shield/light
-# A light payload: how often the shield changes a random policy's actions, and the
-# planners' with it.
-policies: [random, zv, zv-half]
+# A light payload: how often the shield changes a random policy's actions.
+policies: [random]
 pendulums: [single, double]
 episodes: 50
 payload_mass: [0.2, 0.4]  # kg
