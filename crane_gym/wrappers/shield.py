@@ -34,8 +34,10 @@ What the prediction leaves out, and how the filter covers it:
   springs, and changes at every step (a random policy's) pump that ringing far beyond
   one kick, worst on three wheels. So the action may change by at most
   R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) per step (normalized, largest
-  component; at least 0.1): a light payload far from tipping moves freely, a heavy one
-  near tipping only smoothly; the proposal reached by such steps is a candidate.
+  component; at least 0.1), and into the plan's backup by at most ``BACKUP_JERK`` times
+  that (so a replayed backup is executed exactly as certified): a light payload far from
+  tipping moves freely, a heavy one near tipping only smoothly (near the edge it
+  creeps); the proposal reached by such steps is a candidate.
 * **The excursion E**: where the measured reserve (the simulated wheel loads, the
   reduced model's in the fast env) is below the model's for the current state, the
   difference is added to the level and forgotten with time constant
@@ -71,8 +73,9 @@ candidates and backups, all in one set of numpy calls):
   hook and payload together as one pendulum on the upper segment, a bound that leaves
   out the lower segment's whip.)
 
-The buffer covers what remains: ``crane-gym shield-calibrate`` picks the smallest with no
-bucking on calibration seeds and checks it on held-out seeds (``results/shield/``).
+The buffer covers what remains (``crane-gym shield-calibrate`` picks the smallest with no
+bucking on calibration seeds and checks it on held-out seeds; how the current one was
+chosen: ``results/shield/README.md``).
 :class:`VectorStabilityShield` filters the fast vector env the same way, all envs in one
 batch.
 
@@ -119,7 +122,8 @@ from crane_gym.stability.geometry import Vec3, body_masses, configuration
 from crane_gym.stability.swing import double_pendulum_modes
 
 #: Holding-load reserve [N] the filter keeps far from tipping (``L`` in the module
-#: docstring): chosen by ``crane-gym shield-calibrate`` (results/shield/README.md).
+#: docstring): chosen from development stress runs, not yet by ``crane-gym
+#: shield-calibrate`` (results/shield/README.md says how).
 DEFAULT_THRESHOLD_N = 20.0
 #: The fraction of the current pose's reserve at rest by which a plan may lower the
 #: reserve where that is below the buffer (``L`` in the module docstring).
