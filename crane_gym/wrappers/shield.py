@@ -452,12 +452,16 @@ class SafetyFilter:
         reserve, margin = reserve[np.arange(len(a)), best], margin[np.arange(len(a)), best]
         return (float(reserve[0]), float(margin[0])) if np.ndim(action) == 1 else (reserve, margin)
 
-    def levels(self, s: ShieldState, raw: bool = False) -> np.ndarray:
-        """The reserve each crane's plan must keep, L (N,) (module docstring)."""
+    def reserve_at_rest(self, s: ShieldState) -> np.ndarray:
+        """R_rest (N,): each crane's least holding-load reserve [N] in its pose at rest,
+        the payload hanging still (``StabilityModel.holding_loads``)."""
         config = configuration(self.params, s.alpha, s.beta, xp=np)
-        at_rest = np.min(self.model.holding_loads(config, s.payload_mass), axis=0)
-        if raw:
-            return at_rest
+        return np.min(self.model.holding_loads(config, s.payload_mass), axis=0)
+
+    def levels(self, s: ShieldState) -> np.ndarray:
+        """The reserve each crane's plan must keep before the excursion, min(buffer,
+        max(FLOOR_N, (1 - recovery_fraction) R_rest)) (N,) (module docstring)."""
+        at_rest = self.reserve_at_rest(s)
         return np.minimum(self.threshold_n, np.maximum(FLOOR_N, at_rest * (1.0 - self.recovery_fraction)))
 
     # ------------------------------------------------------------------ filtering
@@ -498,7 +502,7 @@ class SafetyFilter:
         # instant) above the measured one, remembered with EXCURSION_MEMORY_S
         excursion = np.nan_to_num(np.maximum(first[:, 1, 0] - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
-        at_rest = self.levels(s, raw=True)
+        at_rest = self.reserve_at_rest(s)
         level = np.minimum(self.threshold_n, self.levels(s) + self._excursion)
         # the largest step change of the action (|a - a_last|, normalized) a plan may make here
         allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
