@@ -227,7 +227,13 @@ def test_configs_are_validated(tmp_path):
     from crane_gym.experiments.shield import CalibrationConfig, EvalConfig
 
     assert load_config(CalibrationConfig, "configs/shield/calibrate.yaml").thresholds_n[0] > 0
-    assert load_config(EvalConfig, "configs/shield/eval.yaml").episodes * 4 >= 1000
+    evaluation = load_config(EvalConfig, "configs/shield/eval.yaml")
+    assert evaluation.episodes * len(evaluation.cells()) >= 1000
+    assert ("double", "model:results/models/ppo_double/seed0") in evaluation.cells()
+    bad = tmp_path / "e.yaml"
+    bad.write_text("models: {triple: [random]}\n")
+    with pytest.raises(ConfigError, match="models"):
+        load_config(EvalConfig, bad)
     for text, field in (
         ("thresholds_n: [30, 10]", "thresholds_n"),
         ("policies: [greedy]", "policies[0]"),
