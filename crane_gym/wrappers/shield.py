@@ -442,12 +442,7 @@ class SafetyFilter:
         floats, (N, 4) arrays."""
         a = np.atleast_2d(np.asarray(action, dtype=float))
         state = ShieldState.from_crane_state(s, mass, self.params.is_double)
-        k = len(BACKUPS)
-        rows = np.repeat(a, k, axis=0)
-        reserve, margin, _ = self._predict_rows(
-            state.take(np.zeros(len(rows), int)), rows * self.scale, np.tile(_FRACTIONS, len(a))
-        )
-        reserve, margin = reserve.reshape(-1, k), margin.reshape(-1, k)
+        reserve, margin, _ = (x[0] for x in self._predict(state, a[None]))  # (actions, backups)
         best = np.argmax(reserve, axis=1)
         reserve, margin = reserve[np.arange(len(a)), best], margin[np.arange(len(a)), best]
         return (float(reserve[0]), float(margin[0])) if np.ndim(action) == 1 else (reserve, margin)
@@ -458,10 +453,11 @@ class SafetyFilter:
         config = configuration(self.params, s.alpha, s.beta, xp=np)
         return np.min(self.model.holding_loads(config, s.payload_mass), axis=0)
 
-    def levels(self, s: ShieldState) -> np.ndarray:
+    def levels(self, s: ShieldState, at_rest: np.ndarray | None = None) -> np.ndarray:
         """The reserve each crane's plan must keep before the excursion, min(buffer,
-        max(FLOOR_N, (1 - recovery_fraction) R_rest)) (N,) (module docstring)."""
-        at_rest = self.reserve_at_rest(s)
+        max(FLOOR_N, (1 - recovery_fraction) R_rest)) (N,) (module docstring); ``at_rest``:
+        R_rest, when already computed."""
+        at_rest = self.reserve_at_rest(s) if at_rest is None else at_rest
         return np.minimum(self.threshold_n, np.maximum(FLOOR_N, at_rest * (1.0 - self.recovery_fraction)))
 
     # ------------------------------------------------------------------ filtering
@@ -469,17 +465,18 @@ class SafetyFilter:
         """The normalized action that brakes base, slew and luff toward rest at up to
         ``fraction`` of their limits, holding the steering: (4,) for a CraneState,
         (N, 4) for a ShieldState (``fraction`` a number or one per crane)."""
-        lim, dt = self.limits, self.dt
-        zero = np.zeros_like(np.asarray(s.v, dtype=float))
-        rates = np.stack(
-            [
-                np.asarray(x, dtype=float)
-                for x in (s.v / lim.accel, zero, s.beta_dot / lim.slew_accel, s.alpha_dot / lim.luff_accel)
-            ],
-            axis=-1,
-        )
         f = np.asarray(fraction, dtype=float)[..., None] if np.ndim(fraction) else fraction
-        return -np.clip(rates / dt, -f, f) + 0.0
+        zero = np.zeros_like(np.asarray(s.v, dtype=float))
+        rates = np.stack([np.asarray(x, dtype=float) for x in (s.v, zero, s.beta_dot, s.alpha_dot)], axis=-1)
+        return self._braking(rates, f)
+
+    def _braking(self, rates: Any, fraction: Any) -> np.ndarray:
+        """Normalized braking of ``rates`` (v, gamma, beta', alpha' in the last axis; the
+        steering entry ignored: held) at up to ``fraction`` of the limits: the action that
+        stops each within one step if it can, -clip(rate / (limit dt), -f, f)."""
+        stopping = np.asarray(rates, dtype=float) / (self.scale * self.dt)
+        stopping[..., 1] = 0.0
+        return -np.clip(stopping, -fraction, fraction) + 0.0
 
     def filter(self, s: CraneState, mass: float, action: Any) -> tuple[np.ndarray, ShieldReport]:
         """The action to execute and a report; a certified action passes unchanged."""
@@ -503,7 +500,7 @@ class SafetyFilter:
         excursion = np.nan_to_num(np.maximum(first[:, 1, 0] - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
         at_rest = self.reserve_at_rest(s)
-        level = np.minimum(self.threshold_n, self.levels(s) + self._excursion)
+        level = np.minimum(self.threshold_n, self.levels(s, at_rest) + self._excursion)
         # the largest step change of the action (|a - a_last|, normalized) a plan may make here
         allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
         smooth = self._smooth(s, proposed[:, None], hold, allowed)[:, 0]  # (N, backups)
@@ -549,17 +546,11 @@ class SafetyFilter:
         ``allowed`` (N,): from the last action to the candidate (N, C, 4), and from it to
         its backup's braking action after the step (so a replayed backup is itself a
         step within the limit, executed exactly as certified)."""
-        lim, dt = self.limits, self.dt
-        rates = (s.v, s.beta_dot, s.alpha_dot)
-        caps = (lim.speed_max, lim.slew_rate_max, lim.luff_rate_max)
-        jumps = []
-        for f in _FRACTIONS:
-            to_backup = np.abs(candidates[..., 1])  # the backup holds the steering
-            for j, (rate, cap) in zip((0, 2, 3), zip(rates, caps, strict=True), strict=True):
-                after = np.clip(rate[:, None] + candidates[..., j] * self.scale[j] * dt, -cap, cap)
-                brake = -np.clip(after / (self.scale[j] * dt), -f, f)
-                to_backup = np.maximum(to_backup, np.abs(brake - candidates[..., j]))
-            jumps.append(to_backup)
+        lim = self.limits
+        rates = np.stack([s.v, np.zeros_like(s.v), s.beta_dot, s.alpha_dot], axis=-1)[:, None]  # (N, 1, 4)
+        caps = np.array([lim.speed_max, np.inf, lim.slew_rate_max, lim.luff_rate_max])
+        after = np.clip(rates + candidates * self.scale * self.dt, -caps, caps)  # the rates after the step
+        jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in _FRACTIONS]
         first = np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9
         to_backup = np.stack(jumps, axis=2) <= BACKUP_JERK * allowed[:, None, None] + 1e-9
         return first[..., None] & to_backup
@@ -577,10 +568,11 @@ class SafetyFilter:
         else the replayed backup, else the most stable candidate (module docstring).
         Returns the executed actions, the backup used (-1: none), its predicted reserve
         and margin, and the replay and infeasible flags."""
-        n, _k = s.n, len(BACKUPS)
+        n = s.n
         brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
+        first_brake = 1 + len(_SCALES) + len(zeroed)  # where the brakes are among the candidates
         candidates = np.stack(
             [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth], axis=1
         )
@@ -604,7 +596,7 @@ class SafetyFilter:
         # a replay: the certified plan's backup, braking at its fraction
         plan = np.maximum(plan, 0)
         executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, plan], executed)
-        chosen = np.where(replay, 1 + len(_SCALES) + 4 + plan, choice)
+        chosen = np.where(replay, first_brake + plan, choice)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
         return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay
 

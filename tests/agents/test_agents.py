@@ -359,8 +359,9 @@ def test_full_action_training_on_the_fast_env_plays_in_pybullet(tmp_path):
 
 
 def test_full_action_training_through_the_batched_shield(tmp_path):
-    """``fast: true`` with ``shield: true``: every env's action through
-    ``VectorStabilityShield``; the safety statistics count its interventions."""
+    """``fast: true`` with ``shield: true``: training runs through
+    ``VectorStabilityShield``, and each env's info carries its shield report as
+    ``StabilityShield``'s does (Python scalars, the executed action)."""
     cfg = load_train_config("configs/train/ppo_full.yaml").replace(
         shield=True,
         total_timesteps=256,
