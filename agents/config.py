@@ -85,6 +85,9 @@ class TrainConfig:
     eval_freq: int = 10_000  #: timesteps between periodic evaluations (0: none)
     eval_episodes: int = 5
     checkpoint_freq: int = 50_000  #: timesteps between checkpoints (0: none)
+    #: a run directory whose policy weights and normalization statistics this run starts
+    #: from (fine-tuning; "" trains from scratch): its pendulum and net_arch must match
+    init_from: str = ""
     ppo: PPOConfig = field(default_factory=PPOConfig)
 
     def __post_init__(self) -> None:
@@ -130,6 +133,28 @@ class TrainConfig:
             object.__setattr__(self, "ppo", PPOConfig(**self.ppo))
         elif not isinstance(self.ppo, PPOConfig):
             raise ConfigError("ppo", f"expected a mapping, got {self.ppo!r}")
+        if not isinstance(self.init_from, str):
+            raise ConfigError("init_from", f'expected a run directory or "", got {self.init_from!r}')
+
+    def check_init_from(self) -> Path | None:
+        """The run directory ``init_from`` names (None: from scratch), checked: it holds a
+        model whose config has this run's pendulum, net_arch and normalization."""
+        if not self.init_from:
+            return None
+        run = Path(self.init_from)
+        needed = ["model.zip", "config.yaml", *(["vecnormalize.pkl"] if self.normalize else [])]
+        missing = [name for name in needed if not (run / name).is_file()]
+        if missing:
+            raise ConfigError("init_from", f"{run} is not a run directory: no {missing[0]}")
+        base = load_train_config(run / "config.yaml")
+        for name, mine, theirs in (
+            ("pendulum", self.pendulum, base.pendulum),
+            ("ppo.net_arch", self.ppo.net_arch, base.ppo.net_arch),
+            ("normalize", self.normalize, base.normalize),
+        ):
+            if mine != theirs:
+                raise ConfigError("init_from", f"{run} was trained with {name} {theirs!r}, this run has {mine!r}")
+        return run
 
     @property
     def env_kwargs(self) -> dict[str, Any]:

@@ -126,6 +126,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     from agents.callbacks import SafetyStats
 
     torch.set_num_threads(cfg.torch_threads)
+    init = None if resume else cfg.check_init_from()
     run_dir.mkdir(parents=True, exist_ok=True)
     if resume:
         with (run_dir / "command.txt").open("a") as f:
@@ -134,8 +135,9 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         write_text(run_dir / "config.yaml", yaml.safe_dump(cfg.as_dict(), sort_keys=False))
         write_text(run_dir / "command.txt", command + "\n")
     venv = make_venv(cfg, cfg.n_envs, cfg.seed, run_dir / "monitor")
-    if resume and cfg.normalize:
-        venv = VecNormalize.load(str(run_dir / "vecnormalize.pkl"), venv)
+    if (resume or init is not None) and cfg.normalize:  # the statistics so far, updated on
+        venv = VecNormalize.load(str((init or run_dir) / "vecnormalize.pkl"), venv)
+        venv.training = True
     elif cfg.normalize:
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=cfg.ppo.gamma)
     ppo = cfg.ppo
@@ -163,6 +165,8 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
             verbose=0,
         )
     )
+    if init is not None:  # fine-tuning: this config's PPO, starting from init_from's weights
+        model.policy.load_state_dict(PPO.load(init / "model.zip", device="cpu").policy.state_dict())
     callbacks = [SafetyStats(run_dir / "episodes.csv", append=resume)]
     if cfg.checkpoint_freq:
         callbacks.append(

@@ -203,6 +203,18 @@ class ShieldState:
         return ShieldState(*(getattr(self, f)[..., idx] for f in self.__dataclass_fields__))
 
 
+def _columns(tree: Any, idx: np.ndarray, rows: int) -> Any:
+    """``tree`` (nested tuples of arrays whose last axis is ``rows``, and of constants)
+    with only the rows ``idx`` of each array."""
+    if isinstance(tree, tuple):
+        kind = type(tree)
+        parts = [_columns(x, idx, rows) for x in tree]
+        return kind(*parts) if hasattr(kind, "_fields") else kind(parts)
+    if np.ndim(tree) and np.shape(tree)[-1] == rows:
+        return np.asarray(tree)[..., idx]
+    return tree
+
+
 @dataclass(frozen=True)
 class ShieldReport:
     intervened: bool
@@ -278,14 +290,10 @@ class SafetyFilter:
         inverse = np.linalg.inv(shapes)
         return w, shapes, inverse, (inverse @ b) / w**2
 
-    def _rollout(self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray, ring: float) -> tuple[Drive, np.ndarray]:
-        """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) for one
-        control step, then its backup: braking toward rest at ``braking`` (R,) of the
-        limits, steering held. Rows 0, 1: the kicks at the step's first instant and at the
-        switch to the backup, the change of acceleration amplified by the tyre springs'
-        overshoot (``kick_overshoot``); rows 2..T: the end of the step, then every
-        ``STRIDE`` steps until the slowest comes to rest and ``ring`` seconds more.
-        Returns the motion (T + 2, R) and the sample times (T + 2, 1) [s]."""
+    def _first_step(self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The rates after one control step of ``cmd`` (R, 4) (v, gamma, beta', alpha'),
+        the backup's braking (R, 3) [SI] of base, slew and luff, and the time [s] the
+        slowest row takes to brake to rest."""
         lim, dt = self.limits, self.dt
         v1 = np.clip(s.v + cmd[:, 0] * dt, -lim.speed_max, lim.speed_max)
         gamma1 = np.clip(s.gamma + cmd[:, 1] * dt, -lim.steer_max, lim.steer_max)
@@ -294,7 +302,29 @@ class SafetyFilter:
         brakes = braking[:, None] * np.array([lim.accel, lim.slew_accel, lim.luff_accel])  # (R, 3)
         # a rate that one step of braking stops is stopped over that step (as braking_action does)
         brakes = np.maximum(np.minimum(brakes, np.abs(np.stack([v1, b1, a1], axis=1)) / dt), 1e-9)
-        stop = float(np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes))
+        stop = float(np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes, initial=0.0))
+        return v1, gamma1, b1, a1, brakes, stop
+
+    def _ring(self, s: ShieldState) -> float:
+        """How long [s] the rollout goes on after the slowest row is at rest: the slowest
+        swing period of the batch's payloads."""
+        w = self.modes(np.unique(s.payload_mass))[0]
+        return 2.0 * math.pi / float(w[:, 0].min())
+
+    def _rollout(
+        self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray, ring: float, stop: float | None = None
+    ) -> tuple[Drive, np.ndarray]:
+        """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) for one
+        control step, then its backup: braking toward rest at ``braking`` (R,) of the
+        limits, steering held. Rows 0, 1: the kicks at the step's first instant and at the
+        switch to the backup, the change of acceleration amplified by the tyre springs'
+        overshoot (``kick_overshoot``); rows 2..T: the end of the step, then every
+        ``STRIDE`` steps until the slowest comes to rest (``stop`` [s] after the step,
+        when given: the horizon of a larger batch) and ``ring`` seconds more.
+        Returns the motion (T + 2, R) and the sample times (T + 2, 1) [s]."""
+        lim, dt = self.limits, self.dt
+        v1, gamma1, b1, a1, brakes, slowest = self._first_step(s, cmd, braking)
+        stop = slowest if stop is None else stop
         # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
         steps = np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)
         t = dt * np.concatenate(([1, 1], steps))[:, None]
@@ -400,14 +430,23 @@ class SafetyFilter:
         return np.min(worst, axis=(0, 1))
 
     def _predict_rows(
-        self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray
+        self,
+        s: ShieldState,
+        cmd: np.ndarray,
+        braking: np.ndarray,
+        stop: float | None = None,
+        ring: float | None = None,
+        first_only: bool = False,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Worst holding-load reserve [N] and force-angle margin [rad] of each row of ``s``
         under its action ``cmd`` (R, 4) [SI] and backup ``braking`` (R,), and the reserve at
-        the step's first instant (each (R,))."""
+        the step's first instant (each (R,)); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
+        ``first_only``: only the first instant is wanted (the rollout cut short).
+        The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
+        by crane."""
         p = self.params
-        w = self.modes(s.payload_mass[:1])[0]
-        drive, t = self._rollout(s, cmd, braking, 2.0 * math.pi / float(w[0, 0]))
+        ring = 0.0 if first_only else (self._ring(s) if ring is None else ring)
+        drive, t = self._rollout(s, cmd, braking, ring, stop)
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
         cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np)
@@ -429,11 +468,11 @@ class SafetyFilter:
         # beyond the small-swing envelope the linear pendulum is not trusted: the cone bound
         line = np.hypot(phi.sum(axis=0), theta.sum(axis=0)) if p.is_double else np.hypot(phi[0], theta[0])
         widest = np.maximum(line, np.hypot(phi[0], theta[0])).max(axis=0)
-        beyond = widest > SWING_MAX
-        if beyond.any():
-            amplitude = np.arccos(np.clip(1.0 - 0.5 * widest**2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
-            cone = self._cone_reserves(nominal, mass, (cart, boom), tip, amplitude)
-            reserve = np.where(beyond, cone, reserve)
+        beyond = np.flatnonzero(widest > SWING_MAX)
+        if beyond.size and not first_only:
+            amplitude = np.arccos(np.clip(1.0 - 0.5 * widest[beyond] ** 2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
+            rows = _columns((nominal, mass, (cart, boom), tip), beyond, len(mass))
+            reserve[beyond] = self._cone_reserves(*rows, amplitude)
         return reserve, margin, first
 
     def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
@@ -494,17 +533,19 @@ class SafetyFilter:
             self.reset_size(n)
         proposed = np.clip(np.asarray(actions, dtype=float).reshape(n, 4), -1.0, 1.0)
         hold = np.clip(s.accel.T / self.scale, -1.0, 1.0)  # the last step's accelerations, held
-        reserve, margin, first = self._predict(s, np.stack([proposed, hold], axis=1))
-        # the unmodelled excursion: the model's reserve now (the held accelerations' first
-        # instant) above the measured one, remembered with EXCURSION_MEMORY_S
-        excursion = np.nan_to_num(np.maximum(first[:, 1, 0] - s.measured_reserve, 0.0))
-        self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
         at_rest = self.reserve_at_rest(s)
-        level = np.minimum(self.threshold_n, self.levels(s, at_rest) + self._excursion)
         # the largest step change of the action (|a - a_last|, normalized) a plan may make here
         allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
-        smooth = self._smooth(s, proposed[:, None], hold, allowed)[:, 0]  # (N, backups)
-        ok = (reserve[:, 0] >= level[:, None]) & smooth
+        smooth = self._smooth(s, proposed[:, None], hold, allowed)  # (N, 1, backups)
+        # the proposal's plans where smooth, over the horizon of the proposal's and the held action's
+        mask = np.concatenate([smooth, np.zeros_like(smooth)], axis=1)
+        reserve, margin, _ = self._predict(s, np.stack([proposed, hold], axis=1), mask)
+        # the unmodelled excursion: the model's reserve now (the held accelerations' first
+        # instant) above the measured one, remembered with EXCURSION_MEMORY_S
+        excursion = np.nan_to_num(np.maximum(self._reserve_now(s, hold) - s.measured_reserve, 0.0))
+        self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
+        level = np.minimum(self.threshold_n, self.levels(s, at_rest) + self._excursion)
+        ok = (reserve[:, 0] >= level[:, None]) & smooth[:, 0]
         passed = ok.any(axis=1)
         gentlest = np.argmax(ok, axis=1)
         idx = np.arange(n)
@@ -532,14 +573,36 @@ class SafetyFilter:
         }
         return executed, report
 
-    def _predict(self, s: ShieldState, candidates: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _predict(
+        self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup:
-        reserve, margin and first-instant reserve, each (N, C, backups)."""
+        reserve, margin and first-instant reserve, each (N, C, backups). Only the plans
+        where ``mask`` (N, C, backups) is true are predicted (the others: -inf), over the
+        horizon of all of them, so a plan's prediction does not depend on the mask."""
         n, c, _ = candidates.shape
         k = len(BACKUPS)
-        rows = np.repeat(candidates.reshape(-1, 4), k, axis=0)
-        out = self._predict_rows(s.take(np.repeat(np.arange(n), c * k)), rows * self.scale, np.tile(_FRACTIONS, n * c))
+        rows = np.repeat(candidates.reshape(-1, 4), k, axis=0) * self.scale
+        braking = np.tile(_FRACTIONS, n * c)
+        crane = np.repeat(np.arange(n), c * k)
+        if mask is None:
+            out = self._predict_rows(s.take(crane), rows, braking)
+            return tuple(x.reshape(n, c, k) for x in out)
+        stop, ring = self._first_step(s.take(crane), rows, braking)[-1], self._ring(s)
+        sel = np.flatnonzero(np.asarray(mask).reshape(-1))
+        out = [np.full(n * c * k, -np.inf) for _ in range(3)]
+        if sel.size:
+            for full, part in zip(
+                out, self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring), strict=True
+            ):
+                full[sel] = part
         return tuple(x.reshape(n, c, k) for x in out)
+
+    def _reserve_now(self, s: ShieldState, action: np.ndarray) -> np.ndarray:
+        """The reserve (N,) at the first instant of a step of ``action`` (N, 4), normalized
+        (``_predict_rows``' first sample, which depends on neither backup nor horizon)."""
+        braking = np.full(s.n, _FRACTIONS[0])
+        return self._predict_rows(s, action * self.scale, braking, 0.0, 0.0, first_only=True)[2]
 
     def _smooth(self, s: ShieldState, candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
         """(N, C, backups): whether a plan keeps every step change of the action within
@@ -576,9 +639,14 @@ class SafetyFilter:
         candidates = np.stack(
             [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth], axis=1
         )
-        reserve, margin, _ = self._predict(s, candidates)
+        smooth = self._smooth(s, candidates, hold, allowed)
+        # predicted: the plans that may certify, the brakes (replayed) and, for a crane with
+        # no plan to replay, every plan (the most stable is executed if none certifies)
+        mask = smooth | (plan < 0)[:, None, None]
+        mask[:, first_brake : first_brake + len(brakes)] = True
+        reserve, margin, _ = self._predict(s, candidates, mask)
         # each candidate's backup: the gentlest that certifies it, else the most stable
-        ok = (reserve >= level[:, None, None]) & self._smooth(s, candidates, hold, allowed)
+        ok = (reserve >= level[:, None, None]) & smooth
         backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
         best = np.take_along_axis(reserve, backup[..., None], axis=2)[..., 0]
         best_margin = np.take_along_axis(margin, backup[..., None], axis=2)[..., 0]
