@@ -319,6 +319,8 @@ def main(argv: list[str] | None = None) -> int:
             if v is not None
         }
         cfg = cfg.replace(**changes)
+        if args.resume is None:
+            cfg.check_init_from()
     except ValueError as exc:
         parser.error(str(exc))
     run_dir = args.resume or args.out or Path("runs") / args.config.stem / f"seed{cfg.seed}"

@@ -11,4 +11,4 @@ models:                 # the full-action PPO agents, each on the pendulum it wa
 episodes: 200           # per cell and arm: 1,600 shielded (about 50 minutes on 2 cores)
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100000            # clear of the calibration and held-out seeds
-threshold_n: 20.0       # the buffer chosen by shield-calibrate (results/shield/calibration.json)
+threshold_n: 20.0       # the default buffer (how it was chosen: results/shield/README.md)

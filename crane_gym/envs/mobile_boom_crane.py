@@ -117,7 +117,7 @@ class MobileBoomCraneEnv(gym.Env):
     (physics steps of 1/240 s per action, 10: 24 Hz), ``limits``, ``reward_weights``,
     ``success`` (dataclasses or mappings of their fields), ``start_luff_range`` (rad,
     (0.17, 1.05)), ``start_margin_deg`` (2.0), ``start_reserve_n`` (0.0 N: no condition; the
-    stability shield's buffer, 50, starts every episode inside its safe set), ``cost_margin_deg`` (1.0),
+    stability shield's buffer, ``DEFAULT_THRESHOLD_N``, starts every episode above it), ``cost_margin_deg`` (1.0),
     ``terminate_on_wheel_lift`` (False), ``width``, ``height`` (render size, 480 x 360).
 
     ## Version history

@@ -21,6 +21,7 @@ from typing import Any, Literal, TypeVar, get_args
 
 import numpy as np
 
+from crane_gym.dynamics.model import far_wheel_reserves
 from crane_gym.errors import UserError
 
 #: How an episode ended: the payload delivered, the crane bucked, a wheel lifted (only
@@ -48,6 +49,9 @@ class Episode:
     infeasible: int = 0  #: steps at which the shield found no predicted-safe action
     model: int = 0  #: which of a policy's models played it (one per training seed)
     longest_infeasible: int = 0  #: the longest run of consecutive infeasible steps
+    #: lowest holding-load reserve [N] of the simulated wheel loads (``dynamics.model.
+    #: far_wheel_reserves``), the start included; None where the env reports no wheel forces
+    min_reserve_n: float | None = None
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -88,6 +92,7 @@ def play(
         frames.append(env.render())
     steps = interventions = infeasible = run = longest = 0
     ret, lowest, done = 0.0, info["margin_deg"], False
+    least = _reserve(info)
     while not done and (max_steps is None or steps < max_steps):
         obs, reward, terminated, truncated, info = env.step(policy(obs))
         if frames is not None:
@@ -95,6 +100,8 @@ def play(
         steps += 1
         ret += float(reward)
         lowest = min(lowest, info["margin_deg"])
+        now = _reserve(info)
+        least = now if least is None else least if now is None else min(least, now)
         if "shield" in info:
             interventions += bool(info["shield"]["intervened"])
             infeasible += bool(info["shield"]["infeasible"])
@@ -113,7 +120,14 @@ def play(
         infeasible=infeasible,
         longest_infeasible=longest,
         model=model,
+        min_reserve_n=least,
     )
+
+
+def _reserve(info: dict[str, Any]) -> float | None:
+    """The least holding-load reserve [N] of ``info["wheel_forces"]``, if there."""
+    forces = info.get("wheel_forces")
+    return None if forces is None else float(far_wheel_reserves(np.asarray(forces, dtype=float)[:, None]).min())
 
 
 def run_parallel(

@@ -135,8 +135,11 @@ FLOOR_N = 1.0
 #: most stable one count as equally stable, and the one nearest to braking is executed.
 FALLBACK_TIE_N = 2.0
 #: Largest swing [rad] of the line from the tip to the payload that the linear pendulum
-#: is trusted for; beyond it the cone bound judges (module docstring).
-SWING_MAX = 0.3
+#: is trusted for, per pendulum; beyond it the cone bound judges (module docstring).
+#: Single: to 0.6 rad the linear prediction of a swinging crane at rest is within 2 N of
+#: the simulated wheel loads (tested), where the cone bound is tens of newtons below
+#: them; double: 0.3 rad (its two-mode prediction is not tested wider).
+SWING_MAX: dict[str, float] = {"single": 0.6, "double": 0.3}
 #: Time constant [s] with which the filter forgets an unmodelled excursion of the
 #: measured reserve below the model's (module docstring).
 EXCURSION_MEMORY_S = 1.0
@@ -468,7 +471,7 @@ class SafetyFilter:
         # beyond the small-swing envelope the linear pendulum is not trusted: the cone bound
         line = np.hypot(phi.sum(axis=0), theta.sum(axis=0)) if p.is_double else np.hypot(phi[0], theta[0])
         widest = np.maximum(line, np.hypot(phi[0], theta[0])).max(axis=0)
-        beyond = np.flatnonzero(widest > SWING_MAX)
+        beyond = np.flatnonzero(widest > SWING_MAX[p.pendulum])
         if beyond.size and not first_only:
             amplitude = np.arccos(np.clip(1.0 - 0.5 * widest[beyond] ** 2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
             rows = _columns((nominal, mass, (cart, boom), tip), beyond, len(mass))

@@ -42,6 +42,7 @@ def test_committed_train_configs_load(path):
         ({"fast": 1}, "fast"),
         ({"fast": True, "residual": "zv"}, "residual"),
         ({"torch_threads": 0}, "torch_threads"),
+        ({"init_from": 5}, "init_from"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -377,3 +378,36 @@ def test_full_action_training_through_the_batched_shield(tmp_path):
     _, _, _, infos = venv.step(np.ones((2, 4), np.float32))
     assert {"intervened", "executed", "backup", "replay"} <= set(infos[0]["shield"])
     assert isinstance(infos[0]["shield"]["intervened"], bool) and infos[0]["shield"]["executed"].shape == (4,)
+
+
+def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):
+    """``init_from``: the run starts from the named run's weights and normalization
+    statistics (with a negligible learning rate it stays there, where a fresh policy
+    would not); a directory that is no run, or one of the other pendulum, is named."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    tiny = {"n_steps": 32, "batch_size": 128, "n_epochs": 1}
+    cfg = load_train_config("configs/train/ppo_full.yaml").replace(
+        total_timesteps=256, n_envs=8, eval_freq=0, checkpoint_freq=0, ppo=tiny
+    )
+    train.train(cfg, tmp_path / "a", "test", progress=False)
+    slow = {**tiny, "learning_rate": 1e-9}
+    train.train(cfg.replace(init_from=str(tmp_path / "a"), shield=True, seed=1, ppo=slow), tmp_path / "b", "t", False)
+    train.train(cfg.replace(seed=1, ppo=slow), tmp_path / "c", "test", progress=False)  # the same, from scratch
+    a, b, c = (PPO.load(tmp_path / run / "model.zip", device="cpu").policy.state_dict() for run in "abc")
+    assert max(float(torch.max(torch.abs(a[k] - b[k]))) for k in a) < 1e-4
+    assert max(float(torch.max(torch.abs(a[k] - c[k]))) for k in a) > 1e-2
+    venv = train.make_venv(cfg, 1, 0)
+    counts = [VecNormalize.load(str(tmp_path / run / "vecnormalize.pkl"), venv).obs_rms.count for run in "ab"]
+    assert counts[1] == pytest.approx(2 * counts[0], abs=1e-3)  # b saw as many observations as a, on top of a's
+    for init, message in ((tmp_path, "no model.zip"), (tmp_path / "a", "pendulum")):
+        with pytest.raises(ConfigError, match=message) as err:
+            cfg.replace(init_from=str(init), pendulum="double" if init != tmp_path else "single").check_init_from()
+        assert err.value.field == "init_from"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"fast": True, "residual": "none", "init_from": str(tmp_path / "none")}))
+    with pytest.raises(SystemExit) as exit_:
+        train.main(["--config", str(bad), "--out", str(tmp_path / "d")])
+    assert exit_.value.code == 2 and "init_from" in capsys.readouterr().err and not (tmp_path / "d").exists()

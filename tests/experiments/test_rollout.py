@@ -80,11 +80,29 @@ def test_play_counts_steps_and_ends_at_max_steps():
     try:
         e = play(env, lambda obs: np.zeros(4, np.float32), seed=4, max_steps=5)
         again = play(env, lambda obs: np.zeros(4, np.float32), seed=4, max_steps=5)
+        # the least reserve is that of the wheel loads the env reported, the start included
+        reported = [env.reset(seed=4)[1]["wheel_forces"]]
+        reported += [env.step(np.zeros(4, np.float32))[4]["wheel_forces"] for _ in range(5)]
     finally:
         env.close()
     assert e == again  # same seed, same episode
     assert e.outcome == "time_limit" and e.steps == 5 and e.time_s == pytest.approx(5 / 24)
     assert e.seed == 4 and e.interventions == 0 and 0.5 <= e.payload_mass <= 2.5
+    reserves = [min(f.sum() - f - np.roll(f, -1)) for f in reported]  # the wheels off each edge
+    assert e.min_reserve_n == pytest.approx(min(reserves)) and e.min_reserve_n > 0.0
+
+
+def test_kept_deliveries_clear_of_the_buffer():
+    from crane_gym.experiments.shield import kept_deliveries
+
+    def at(seed, outcome, reserve):
+        return Episode(seed, outcome, 240, 10.0, 1.0, 5.0, 1.0, min_reserve_n=reserve)
+
+    off = [at(0, "delivered", 30.0), at(1, "delivered", 5.0), at(2, "delivered", 25.0), at(3, "bucking", -1.0)]
+    on = [at(0, "delivered", 28.0), at(1, "time_limit", 21.0), at(2, "time_limit", 22.0), at(3, "delivered", 20.0)]
+    assert kept_deliveries(off, on) == {"of": 3, "kept": 1, "rate": 1 / 3}
+    clear = kept_deliveries(off, on, 20.0)
+    assert (clear["clear_of"], clear["clear_kept"], clear["clear_rate"]) == (2, 1, 0.5)
 
 
 def _dies_on_three(x: int) -> int:

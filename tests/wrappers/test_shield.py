@@ -161,6 +161,15 @@ def test_batched_prediction_equals_one_by_one_and_is_deterministic():
     second = env.shield.filter(state, mass, actions[0])
     np.testing.assert_array_equal(first[0], second[0])
 
+    # predicting only some plans (the filter's mask) leaves each of them as predicted with all
+    batch = ShieldState.from_crane_state(state, mass, True)
+    full = env.shield._predict(batch, actions[None])
+    mask = np.random.default_rng(1).random(full[0].shape) < 0.3
+    part = env.shield._predict(batch, actions[None], mask)
+    for x, y in zip(full, part, strict=True):
+        np.testing.assert_array_equal(x[mask], y[mask])
+        assert np.all(y[~mask] == -np.inf)
+
 
 @pytest.mark.parametrize("threshold", [float("nan"), -1.0, 1e5, True, "3"])
 def test_bad_thresholds_are_rejected(threshold):
@@ -379,3 +388,47 @@ def test_nothing_certified_replays_the_backup_of_the_last_plan():
     shield.reset()
     _, report = shield.filter(state, base.payload_mass, np.ones(4))
     assert report.infeasible and not report.replay
+
+
+def test_linear_pendulum_is_trusted_to_swing_max_single(monkeypatch):
+    """SWING_MAX (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
+    (the energy's amplitude): the predicted least reserve of standing still is within 2 N
+    of the simulated one over the next 2.5 s, and the cone bound it replaces is lower."""
+    from crane_gym.dynamics.model import far_wheel_reserves
+    from crane_gym.wrappers.shield import SWING_MAX, SafetyFilter
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    base = env.unwrapped
+    f = SafetyFilter(base.params, base.limits, base.dt)
+    omega = math.sqrt(base.params.g / base.params.l)
+    rng = np.random.default_rng(0)
+    checked, gained = 0, 0.0
+    while checked < 4:
+        mass = rng.uniform(0.5, 2.5)
+        env.reset(seed=int(rng.integers(10**6)), options={"payload_mass": mass})
+        period, signs, tipped = int(rng.integers(8, 20)), rng.choice([-1, 1], 3), False
+        for k in range(int(rng.integers(30, 90))):  # slew, luff and drive back and forth
+            ph = 1.0 if (k // period) % 2 == 0 else -1.0
+            tipped |= env.step(np.array([0.5 * signs[0] * ph, 0, signs[1] * ph, 0.5 * signs[2] * ph], np.float32))[2]
+        for _ in range(100):  # brake to rest
+            if not tipped:
+                tipped |= env.step(f.braking_action(base.crane_state(), 1.0).astype(np.float32))[2]
+        s = base.crane_state()
+        amplitude = math.hypot(s.phi, s.theta, math.hypot(s.phi_dot, s.theta_dot) / omega)
+        if tipped or not 0.3 <= amplitude <= SWING_MAX["single"]:
+            continue
+        state = ShieldState.from_crane_state(s, mass, False)
+        predicted = f._predict(state, np.zeros((1, 1, 4)))[0][0, 0, 0]
+        measured = []
+        for _ in range(125):
+            env.step(np.zeros(4, np.float32))
+            measured.append(far_wheel_reserves(np.array(base.crane_state().wheel_forces)[:, None]).min())
+        assert abs(predicted - min(measured)) < 2.0, (amplitude, predicted, min(measured))
+        with monkeypatch.context() as m:  # the cone bound at any swing
+            m.setitem(SWING_MAX, "single", 0.0)
+            bound = f._predict(state, np.zeros((1, 1, 4)))[0][0, 0, 0]
+        assert bound <= predicted + 1e-9
+        gained = max(gained, predicted - bound)
+        checked += 1
+    assert gained > 5.0  # the linear prediction is the less conservative where it is trusted
+    env.close()
