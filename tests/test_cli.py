@@ -126,6 +126,7 @@ def test_agree_prints_the_issues_keys(capsys):
         (["agree", "--payload-mass", "2", "1"], "--payload-mass"),
         (["bench", "fast", "--num-envs", "0", "--states", "1"], "--num-envs"),
         (["bench", "sim", "--num-envs", "8"], "--num-envs"),
+        (["bench", "sim", "--shield"], "--shield"),
     ],
 )
 def test_bad_fast_env_arguments_exit_2(capsys, argv, needle):
@@ -153,6 +154,13 @@ def test_bench_fast_prints_the_ratio(capsys):
     assert code == 0 and {"fast_env_steps_per_s", "pybullet_env_steps_per_s", "ratio"} <= set(data)
     assert data["ratio"] == pytest.approx(data["fast_env_steps_per_s"] / data["pybullet_env_steps_per_s"])
     assert data["double"]["fast_env_steps_per_s"] > 0
+    argv = ("bench", "fast", "--num-envs", "4", "--states", "2", "--repeat", "1", "--shield", "--json")
+    code, out, _ = run(capsys, *argv)
+    for pendulum in ("single", "double"):  # the batched shield's rate and overhead, in the same run
+        d = json.loads(out)[pendulum]
+        assert code == 0 and d["shield_overhead_of_env_step"] == pytest.approx(
+            d["fast_env_steps_per_s"] / d["shielded_fast_env_steps_per_s"] - 1.0
+        )
 
 
 def test_only_user_errors_exit_2(capsys, monkeypatch):

@@ -15,8 +15,8 @@ def cmd_bench(args: argparse.Namespace) -> None:
     from crane_gym.experiments import bench
 
     states = DEFAULT_STATES[args.target] if args.states is None else args.states
-    if args.shield and args.target != "env":
-        raise UserError("--shield: only with 'bench env'")
+    if args.shield and args.target not in ("env", "fast"):
+        raise UserError("--shield: only with 'bench env' or 'bench fast'")
     if args.target != "fast" and (args.num_envs is not None or args.ppo_steps):
         raise UserError("--num-envs, --ppo-steps: only with 'bench fast'")
     results = bench.run(
@@ -42,6 +42,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--num-envs", type=int, default=None, help="fast: envs in the vector env (1024)")
     p.add_argument("--ppo-steps", type=int, default=0, help="fast: also time this many PPO training steps (2 threads)")
     p.add_argument("--repeat", type=int, default=5, help="timing repeats (the best is reported)")
-    p.add_argument("--shield", action="store_true", help="env: also time the env through the stability shield")
+    p.add_argument("--shield", action="store_true", help="env, fast: also time the env through the stability shield")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)

@@ -169,11 +169,16 @@ def bench_env(steps: int, repeat: int, shield: bool = False) -> dict[str, Any]:
     return {env_id: _bench_one_env(env_id, steps, repeat, shield) for env_id in crane_gym.ENV_IDS}
 
 
-def _fast_rate(env_id: str, num_envs: int, steps: int, repeat: int) -> float:
-    """Env steps/s of the fast vector env under random actions (autoresets included)."""
+def _fast_rate(env_id: str, num_envs: int, steps: int, repeat: int, shield: bool = False) -> float:
+    """Env steps/s of the fast vector env under random actions (autoresets included);
+    with ``shield``, through :class:`~crane_gym.wrappers.VectorStabilityShield`."""
     import gymnasium
 
+    from crane_gym.wrappers import VectorStabilityShield
+
     envs = gymnasium.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point")
+    if shield:
+        envs = VectorStabilityShield(envs)
     actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, num_envs, 4)).astype(np.float32)
     envs.reset(seed=0)
 
@@ -219,11 +224,12 @@ def _ppo_fps(env_id: str, num_envs: int, steps: int) -> dict[str, Any]:
     return {"ppo_train_fps": fps, "ppo_torch_threads": 2, **{f"ppo_{k}": v for k, v in settings.items()}}
 
 
-def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0) -> dict[str, Any]:
+def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0, shield: bool = False) -> dict[str, Any]:
     """The fast vector env's steps/s at ``num_envs`` envs beside the PyBullet env's,
     same run, random actions; the ratio; per pendulum (the top-level keys: single).
     Both run in this one process, on one core (the fast env's hot path is elementwise
-    numpy, no threads). With ``ppo_steps``, PPO's training fps on the fast env."""
+    numpy, no threads). With ``ppo_steps``, PPO's training fps on the fast env; with
+    ``shield``, the fast env's steps/s through the batched shield and its overhead."""
     import crane_gym
 
     out: dict[str, Any] = {"num_envs": num_envs}
@@ -237,6 +243,10 @@ def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0) -> di
             "pybullet_env_steps_per_s": slow,
             "ratio": fast / slow,
         }
+        if shield:
+            shielded = _fast_rate(fast_id, num_envs, steps, repeat, shield=True)
+            out[pendulum]["shielded_fast_env_steps_per_s"] = shielded
+            out[pendulum]["shield_overhead_of_env_step"] = fast / shielded - 1.0
     out.update(out["single"])
     if ppo_steps:
         out.update(_ppo_fps(next(iter(crane_gym.FAST_ENV_IDS)), num_envs, ppo_steps))
@@ -257,7 +267,7 @@ def run(
     if target == "env":
         return bench_env(states, repeat, shield)
     if target == "fast":
-        return bench_fast(states, repeat, num_envs, ppo_steps)
+        return bench_fast(states, repeat, num_envs, ppo_steps, shield)
     raise ValueError(f"unknown bench target {target!r}")
 
 
