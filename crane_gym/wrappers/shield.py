@@ -49,8 +49,8 @@ candidates and backups, all in one set of numpy calls):
 * **Driven motion** (``_rollout``): the action's accelerations for one step, then the
   backup: base, slew and luff decelerating toward rest at a fraction of their limits
   (``BACKUPS``: half and full), steering held, sampled every ``STRIDE`` control steps
-  until all are at rest and one slow swing period longer (the swing left rings on;
-  undamped here). D'Alembert accelerations of cart, boom and boom tip from the
+  until all are at rest and one swing period longer (the slowest of the batch's
+  payloads; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
   rigid-body kinematics of ``dynamics.drive``.
 * **Kicks**: at the step's first instant and at the switch to the backup, the change of
   commanded acceleration is amplified by the overshoot of the crane's heave mode on its
@@ -63,7 +63,8 @@ candidates and backups, all in one set of numpy calls):
   segments with the tensions of ``stability/cable.py`` (centripetal terms from the
   predicted rates).
 * **Any swing** (``_cone_reserves``): where the predicted swing exceeds ``SWING_MAX``
-  (the linear pendulum is not trusted there), the payload's pull is bounded instead: a
+  (0.6 rad single, 0.3 rad double: the linear pendulum is not trusted beyond), the
+  payload's pull is bounded instead: a
   pendulum of amplitude A pulls the tip along its cable, inside the cone of half-angle A
   about the vertical, with at most m (3 - 2 cos A) (g + |a_tip|) (m g (3 - 2 cos A) at a
   pivot at rest: the tension at the bottom of a swing of amplitude A), A taken from the
@@ -79,9 +80,12 @@ chosen: ``results/shield/README.md``).
 :class:`VectorStabilityShield` filters the fast vector env the same way, all envs in one
 batch.
 
-Filtering, batched over cranes: first each proposal alone (and the last action held,
-for E); a certified proposal within the step limit passes unchanged. Only for the
-others, the candidates, each predicted under every backup in one batch: the proposal
+Filtering, batched over cranes: first each proposal alone (the last action held gives
+E, from its first instant only); a certified proposal within the step limit passes
+unchanged. Only for the others, the candidates, each under every backup in one batch
+(predicted only where the plan keeps the step limit, for the brakes, and everywhere for
+a crane with no plan to replay; over the horizon of the whole batch, so the mask does
+not change a prediction): the proposal
 scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at full
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
