@@ -15,3 +15,7 @@ for cfg in ppo_residual ppo_residual_shield; do
     "$PY" -m agents.train --config "configs/train/$cfg.yaml" --seed "$seed" --out "results/models/$cfg/seed$seed" --no-progress
   done
 done
+# fine-tuning ppo/seed0 through the batched shield (about 95 minutes on one core for 3M
+# steps; the committed run was stopped at 2.13M) and its unshielded control (about 14 min)
+"$PY" -m agents.train --config configs/train/ppo_shield.yaml --seed 0 --out results/models/ppo_shield/seed0 --no-progress
+"$PY" -m agents.train --config configs/train/ppo_continued.yaml --seed 0 --out results/models/ppo_continued/seed0 --no-progress

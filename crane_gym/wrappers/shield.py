@@ -63,8 +63,8 @@ candidates and backups, all in one set of numpy calls):
   segments with the tensions of ``stability/cable.py`` (centripetal terms from the
   predicted rates).
 * **Any swing** (``_cone_reserves``): where the predicted swing exceeds ``SWING_MAX``
-  (0.6 rad single, 0.3 rad double: the linear pendulum is not trusted beyond), the
-  payload's pull is bounded instead: a
+  (0.3 rad: the linear pendulum is not trusted beyond), the payload's pull is bounded
+  instead: a
   pendulum of amplitude A pulls the tip along its cable, inside the cone of half-angle A
   about the vertical, with at most m (3 - 2 cos A) (g + |a_tip|) (m g (3 - 2 cos A) at a
   pivot at rest: the tension at the bottom of a swing of amplitude A), A taken from the
@@ -140,10 +140,11 @@ FLOOR_N = 1.0
 FALLBACK_TIE_N = 2.0
 #: Largest swing [rad] of the line from the tip to the payload that the linear pendulum
 #: is trusted for, per pendulum; beyond it the cone bound judges (module docstring).
-#: Single: to 0.6 rad the linear prediction of a swinging crane at rest is within 2 N of
-#: the simulated wheel loads (tested), where the cone bound is tens of newtons below
-#: them; double: 0.3 rad (its two-mode prediction is not tested wider).
-SWING_MAX: dict[str, float] = {"single": 0.6, "double": 0.3}
+#: The single pendulum's prediction of a swinging crane at rest is within 2 N of the
+#: simulated wheel loads up to ``SWING_TESTED`` (tested), where the cone bound is up to
+#: tens of newtons below them: widening to it awaits the stress evaluation.
+SWING_MAX: dict[str, float] = {"single": 0.3, "double": 0.3}
+SWING_TESTED = 0.6
 #: Time constant [s] with which the filter forgets an unmodelled excursion of the
 #: measured reserve below the model's (module docstring).
 EXCURSION_MEMORY_S = 1.0

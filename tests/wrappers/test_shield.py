@@ -390,12 +390,14 @@ def test_nothing_certified_replays_the_backup_of_the_last_plan():
     assert report.infeasible and not report.replay
 
 
-def test_linear_pendulum_is_trusted_to_swing_max_single(monkeypatch):
-    """SWING_MAX (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
-    (the energy's amplitude): the predicted least reserve of standing still is within 2 N
-    of the simulated one over the next 2.5 s, and the cone bound it replaces is lower."""
+def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
+    """SWING_TESTED (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
+    (the energy's amplitude): the linear prediction of standing still is within 2 N of
+    the simulated least reserve over the next 2.5 s, and the cone bound is lower."""
     from crane_gym.dynamics.model import far_wheel_reserves
-    from crane_gym.wrappers.shield import SWING_MAX, SafetyFilter
+    from crane_gym.wrappers.shield import SWING_MAX, SWING_TESTED, SafetyFilter
+
+    monkeypatch.setitem(SWING_MAX, "single", SWING_TESTED)  # the linear pendulum to there
 
     env = gymnasium.make("MobileBoomCrane-v0")
     base = env.unwrapped
@@ -415,7 +417,7 @@ def test_linear_pendulum_is_trusted_to_swing_max_single(monkeypatch):
                 tipped |= env.step(f.braking_action(base.crane_state(), 1.0).astype(np.float32))[2]
         s = base.crane_state()
         amplitude = math.hypot(s.phi, s.theta, math.hypot(s.phi_dot, s.theta_dot) / omega)
-        if tipped or not 0.3 <= amplitude <= SWING_MAX["single"]:
+        if tipped or not 0.3 <= amplitude <= SWING_TESTED:
             continue
         state = ShieldState.from_crane_state(s, mass, False)
         predicted = f._predict(state, np.zeros((1, 1, 4)))[0][0, 0, 0]
