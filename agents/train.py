@@ -135,7 +135,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         write_text(run_dir / "config.yaml", yaml.safe_dump(cfg.as_dict(), sort_keys=False))
         write_text(run_dir / "command.txt", command + "\n")
     venv = make_venv(cfg, cfg.n_envs, cfg.seed, run_dir / "monitor")
-    if (resume or init is not None) and cfg.normalize:  # the statistics so far, updated on
+    if (resume or init is not None) and cfg.normalize:  # go on from the saved statistics, updating them
         venv = VecNormalize.load(str((init or run_dir) / "vecnormalize.pkl"), venv)
         venv.training = True
     elif cfg.normalize:

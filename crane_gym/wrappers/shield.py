@@ -642,10 +642,10 @@ class SafetyFilter:
         n = s.n
         brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
-        smooth = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
+        reached = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
         first_brake = 1 + len(_SCALES) + len(zeroed)  # where the brakes are among the candidates
         candidates = np.stack(
-            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *smooth], axis=1
+            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *reached], axis=1
         )
         smooth = self._smooth(s, candidates, hold, allowed)
         # predicted: the plans that may certify, the brakes (replayed) and, for a crane with
