@@ -26,7 +26,8 @@ exactly), gentle motion is allowed, and motion that would dig deeper toward tipp
 not. The reserve and not the angle: what the prediction leaves out moves wheel loads by
 newtons, and the same newtons are a few degrees of margin with the centre of mass high
 and many with it low (results/shield/README.md). The worst force-angle margin is
-reported alongside, in degrees.
+reported alongside, in degrees. A certified plan also keeps the two barriers below,
+the double pendulum's swing cap and the settled reserve (``_barriers``).
 
 What the prediction leaves out, and how the filter covers it:
 
@@ -38,6 +39,20 @@ What the prediction leaves out, and how the filter covers it:
   that (so a replayed backup is executed exactly as certified): a light payload far from
   tipping moves freely, a heavy one near tipping only smoothly (near the edge it
   creeps); the proposal reached by such steps is a candidate.
+* **The double pendulum's whip.** The cone bound (below) takes hook and payload as one
+  pendulum, and a double pendulum pumped to a wide swing by steps each certified whips
+  the crane over later, braked and standing still. So beyond ``SWING_CAP`` (double: the
+  swing to which the linear pendulum is checked) a plan may not make the free swing
+  wider than it is now (``swing_room``): its widest free swing over the states sampled
+  (``_amplitude``: the modes' sizes added up, a bound on the angle of the line to the
+  payload and of the upper segment). Held still, a swing keeps its size: the zero
+  action passes.
+* **Ratcheting.** The level is a fraction of the current pose's R_rest, so steps each
+  within their level could walk a crane below the buffer ever nearer to tipping. So the
+  pose where a plan's backup stops the crane must have an R_rest of at least
+  min(R_rest now, threshold_n) (less ``SETTLED_SLACK_N``): below the buffer the crane
+  moves only toward poses at least as stable at rest, above it it does not stop below
+  the buffer; at rest the zero action keeps R_rest and passes.
 * **The excursion E**: where the measured reserve (the simulated wheel loads, the
   reduced model's in the fast env) is below the model's for the current state, the
   difference is added to the level and forgotten with time constant
@@ -72,7 +87,7 @@ candidates and backups, all in one set of numpy calls):
   direction in the cone per support edge is closed form. A light payload swinging wide
   pulls little and is left alone; a heavy one is judged by the bound. (Double pendulum:
   hook and payload together as one pendulum on the upper segment, a bound that leaves
-  out the lower segment's whip.)
+  out the lower segment's whip: hence the double's swing cap above.)
 
 The buffer covers what remains (``crane-gym shield-calibrate`` picks the smallest with no
 bucking on calibration seeds and checks it on held-out seeds; how the current one was
@@ -109,7 +124,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
@@ -145,6 +160,19 @@ FALLBACK_TIE_N = 2.0
 #: tens of newtons below them: widening to it awaits the stress evaluation.
 SWING_MAX: dict[str, float] = {"single": 0.3, "double": 0.3}
 SWING_TESTED = 0.6
+#: Per pendulum, the swing [rad] beyond which a plan may not make the swing wider than it
+#: is now (its free swing's amplitude, ``free_swing``; plus ``SWING_SLACK``), None: no
+#: such barrier. The double pendulum's cone bound leaves out the lower segment's whip, and
+#: a double pendulum pumped to a wide swing tips the crane standing still (module
+#: docstring); its cap is the swing to which the linear pendulum is checked.
+SWING_CAP: dict[str, float | None] = {"single": None, "double": SWING_TESTED}
+SWING_SLACK = 1e-3
+#: Below the buffer a plan may not stop the crane in a pose whose reserve at rest is lower
+#: than the current pose's by more than this [N] (a ratchet of small steps, each within
+#: the level, otherwise creeps toward tipping; module docstring): above the simulator's
+#: creep at rest, so that the zero action at rest passes, and small enough that a
+#: ratchet by it adds up to little.
+SETTLED_SLACK_N = 1e-4
 #: Time constant [s] with which the filter forgets an unmodelled excursion of the
 #: measured reserve below the model's (module docstring).
 EXCURSION_MEMORY_S = 1.0
@@ -211,6 +239,18 @@ class ShieldState:
         return ShieldState(*(getattr(self, f)[..., idx] for f in self.__dataclass_fields__))
 
 
+def _amplitude(shapes: np.ndarray, sizes: list[np.ndarray]) -> np.ndarray:
+    """An upper bound [rad] on the swing of the upper segment and of the lower one
+    (its angle to the vertical; single: the cable), so also of the line from the tip to
+    the payload between them, were the tip held still from a state whose modes
+    (``shapes`` (R, segments, modes)) have the sizes |Y| (``SafetyFilter._swing``;
+    ``sizes``: per direction, phi and theta, (..., R, modes)): the modes add up at most
+    to sum_m |V_sm| |Y_m| per direction and segment."""
+    line = [np.einsum("rm,...rm->...r", np.abs(shapes.sum(axis=1)), y) for y in sizes]
+    upper = [np.einsum("rm,...rm->...r", np.abs(shapes[:, 0]), y) for y in sizes]
+    return np.maximum(np.hypot(*line), np.hypot(*upper))
+
+
 def _columns(tree: Any, idx: np.ndarray, rows: int) -> Any:
     """``tree`` (nested tuples of arrays whose last axis is ``rows``, and of constants)
     with only the rows ``idx`` of each array."""
@@ -221,6 +261,17 @@ def _columns(tree: Any, idx: np.ndarray, rows: int) -> Any:
     if np.ndim(tree) and np.shape(tree)[-1] == rows:
         return np.asarray(tree)[..., idx]
     return tree
+
+
+class Prediction(NamedTuple):
+    """What :meth:`SafetyFilter._predict_rows` predicts of each plan (each (R,), or
+    (N, C, backups) from ``_predict``)."""
+
+    reserve: np.ndarray  #: worst holding-load reserve [N]
+    margin: np.ndarray  #: worst force-angle margin [rad]
+    first: np.ndarray  #: the reserve at the step's first instant [N]
+    swing: np.ndarray  #: widest free swing of the states sampled [rad] (``_amplitude``)
+    settled: np.ndarray  #: R_rest of the pose where the backup stops the crane [N]
 
 
 @dataclass(frozen=True)
@@ -370,19 +421,22 @@ class SafetyFilter:
                 getattr(drive, name)[row] = kick[:, k]
         return drive, t
 
-    def _swing(self, s: ShieldState, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
+    def _swing(
+        self, s: ShieldState, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]
+    ) -> tuple[list[np.ndarray], np.ndarray]:
         """Segment angles and rates of each row of ``s`` at the sample times ``t`` (T, 1)
         under the tip acceleration (T, R) held over each interval up to a sample, solved
         exactly mode by mode: with Y = eta + i eta' / w, c_k = exp(-i w (t_k - t_(k-1))),
         C_k = exp(-i w t_k) and e_k the mode's equilibrium over interval k,
         Y_k = c_k Y_(k-1) + (1 - c_k) e_k, so Y_k = C_k (Y_0 + sum_(j<=k) (1 - c_j) e_j / C_j).
         Returns, each (segments, T, R): phi, theta, phi', theta' (double: phi2, theta2
-        relative to the upper segment)."""
+        relative to the upper segment); and (R,) the widest free swing (``_amplitude``)
+        of the states sampled."""
         w, shapes, inverse, gain = self.modes(s.payload_mass)
         wt = t[:, :, None] * w[None]  # (T, R, modes)
         big_c = np.exp(-1j * wt)
         small_c = np.exp(-1j * np.diff(wt, axis=0, prepend=0.0))
-        angles, rates = [], []
+        angles, rates, sizes = [], [], []
         for k, acc in enumerate(a_tip):  # phi driven by the tip's x acceleration, theta by its y
             y0 = (
                 np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
@@ -390,7 +444,8 @@ class SafetyFilter:
             y = big_c * (y0[None] + np.cumsum((1.0 - small_c) * gain[None] * acc[:, :, None] / big_c, axis=0))
             angles.append(np.einsum("rsm,trm->str", shapes, y.real))
             rates.append(np.einsum("rsm,trm->str", shapes, w[None] * y.imag))
-        return [angles[0], angles[1], rates[0], rates[1]]
+            sizes.append(np.abs(y))
+        return [angles[0], angles[1], rates[0], rates[1]], _amplitude(shapes, sizes).max(axis=0)
 
     def _cable_accelerations(self, mass: Any, config: Any, swing: list[np.ndarray], a_tip: Vec3) -> tuple[Vec3, ...]:
         """Cable masses pulled along their segments with the tensions of ``stability/cable.py``
@@ -445,10 +500,9 @@ class SafetyFilter:
         stop: float | None = None,
         ring: float | None = None,
         first_only: bool = False,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Worst holding-load reserve [N] and force-angle margin [rad] of each row of ``s``
-        under its action ``cmd`` (R, 4) [SI] and backup ``braking`` (R,), and the reserve at
-        the step's first instant (each (R,)); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
+    ) -> Prediction:
+        """The :class:`Prediction` of each row of ``s`` under its action ``cmd`` (R, 4) [SI]
+        and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
         ``first_only``: only the first instant is wanted (the rollout cut short).
         The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
         by crane."""
@@ -462,7 +516,7 @@ class SafetyFilter:
         tip = tuple(
             np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np)
         )
-        regular = self._swing(s, t[2:], (tip[0][2:], tip[1][2:]))
+        regular, widest_free = self._swing(s, t[2:], (tip[0][2:], tip[1][2:]))
         # the kick rows: the swing at the step's start and at its end (the switch)
         swing = [np.concatenate([now[:, None], x[:, :1], x], axis=1) for now, x in zip(s.swing, regular, strict=True)]
         phi, theta = swing[0], swing[1]
@@ -481,7 +535,9 @@ class SafetyFilter:
             amplitude = np.arccos(np.clip(1.0 - 0.5 * widest[beyond] ** 2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
             rows = _columns((nominal, mass, (cart, boom), tip), beyond, len(mass))
             reserve[beyond] = self._cone_reserves(*rows, amplitude)
-        return reserve, margin, first
+        end = configuration(p, drive.alpha[-1], drive.beta[-1], xp=np)  # at rest: the backup's end
+        settled = np.min(self.model.holding_loads(end, mass), axis=0)
+        return Prediction(reserve, margin, first, widest_free, settled)
 
     def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
         """Predicted worst holding-load reserve [N] and force-angle margin [rad] of
@@ -489,7 +545,7 @@ class SafetyFilter:
         floats, (N, 4) arrays."""
         a = np.atleast_2d(np.asarray(action, dtype=float))
         state = ShieldState.from_crane_state(s, mass, self.params.is_double)
-        reserve, margin, _ = (x[0] for x in self._predict(state, a[None]))  # (actions, backups)
+        reserve, margin, *_ = (x[0] for x in self._predict(state, a[None]))  # (actions, backups)
         best = np.argmax(reserve, axis=1)
         reserve, margin = reserve[np.arange(len(a)), best], margin[np.arange(len(a)), best]
         return (float(reserve[0]), float(margin[0])) if np.ndim(action) == 1 else (reserve, margin)
@@ -506,6 +562,24 @@ class SafetyFilter:
         R_rest, when already computed."""
         at_rest = self.reserve_at_rest(s) if at_rest is None else at_rest
         return np.minimum(self.threshold_n, np.maximum(FLOOR_N, at_rest * (1.0 - self.recovery_fraction)))
+
+    def free_swing(self, s: ShieldState) -> np.ndarray:
+        """(N,) the free swing's amplitude [rad] now (``_amplitude``)."""
+        w, shapes, inverse, _ = self.modes(s.payload_mass)
+        y0 = [
+            np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
+            for k in range(2)
+        ]
+        return _amplitude(shapes, [np.abs(y) for y in y0])
+
+    def swing_room(self, s: ShieldState) -> np.ndarray:
+        """(N,) the widest free swing [rad] a plan may predict: ``SWING_CAP`` of the
+        pendulum, or the free swing now (plus ``SWING_SLACK``) where that is wider (inf: no
+        cap). Held still, a swing keeps its amplitude: the zero action at rest passes."""
+        cap = SWING_CAP[self.params.pendulum]
+        if cap is None:
+            return np.full(s.n, np.inf)
+        return np.maximum(cap, self.free_swing(s) + SWING_SLACK)
 
     # ------------------------------------------------------------------ filtering
     def braking_action(self, s: CraneState | ShieldState, fraction: Any = BACKUPS["brake_half"]) -> np.ndarray:
@@ -547,13 +621,15 @@ class SafetyFilter:
         smooth = self._smooth(s, proposed[:, None], hold, allowed)  # (N, 1, backups)
         # the proposal's plans where smooth, over the horizon of the proposal's and the held action's
         mask = np.concatenate([smooth, np.zeros_like(smooth)], axis=1)
-        reserve, margin, _ = self._predict(s, np.stack([proposed, hold], axis=1), mask)
+        pred = self._predict(s, np.stack([proposed, hold], axis=1), mask)
+        reserve, margin = pred.reserve, pred.margin
         # the unmodelled excursion: the model's reserve now (the held accelerations' first
         # instant) above the measured one, remembered with EXCURSION_MEMORY_S
         excursion = np.nan_to_num(np.maximum(self._reserve_now(s, hold) - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
         level = np.minimum(self.threshold_n, self.levels(s, at_rest) + self._excursion)
-        ok = (reserve[:, 0] >= level[:, None]) & smooth[:, 0]
+        room, keep = self.swing_room(s), np.minimum(at_rest, self.threshold_n) - SETTLED_SLACK_N
+        ok = self._barriers(pred, level, room, keep)[:, 0] & smooth[:, 0]
         passed = ok.any(axis=1)
         gentlest = np.argmax(ok, axis=1)
         idx = np.arange(n)
@@ -562,7 +638,16 @@ class SafetyFilter:
         replay, infeasible = np.zeros(n, bool), np.zeros(n, bool)
         rest = np.flatnonzero(~passed)
         if rest.size:
-            found = self._search(s.take(rest), proposed[rest], hold[rest], level[rest], allowed[rest], self._plan[rest])
+            found = self._search(
+                s.take(rest),
+                proposed[rest],
+                hold[rest],
+                allowed[rest],
+                self._plan[rest],
+                level[rest],
+                room[rest],
+                keep[rest],
+            )
             executed[rest], used[rest], predicted[rest], predicted_margin[rest], replay[rest], infeasible[rest] = found
         self._plan = used.copy()
         correction = np.linalg.norm(executed - proposed, axis=1)
@@ -581,12 +666,10 @@ class SafetyFilter:
         }
         return executed, report
 
-    def _predict(
-        self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup:
-        reserve, margin and first-instant reserve, each (N, C, backups). Only the plans
-        where ``mask`` (N, C, backups) is true are predicted (the others: -inf), over the
+    def _predict(self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None) -> Prediction:
+        """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup,
+        each field (N, C, backups). Only the plans where ``mask`` (N, C, backups) is true
+        are predicted (the others: reserves -inf, swing +inf), over the
         horizon of all of them, so a plan's prediction does not depend on the mask."""
         n, c, _ = candidates.shape
         k = len(BACKUPS)
@@ -595,22 +678,30 @@ class SafetyFilter:
         crane = np.repeat(np.arange(n), c * k)
         if mask is None:
             out = self._predict_rows(s.take(crane), rows, braking)
-            return tuple(x.reshape(n, c, k) for x in out)
+            return Prediction(*(x.reshape(n, c, k) for x in out))
         stop, ring = self._first_step(s.take(crane), rows, braking)[-1], self._ring(s)
         sel = np.flatnonzero(np.asarray(mask).reshape(-1))
-        out = [np.full(n * c * k, -np.inf) for _ in range(3)]
+        out = [np.full(n * c * k, np.inf if f == "swing" else -np.inf) for f in Prediction._fields]
         if sel.size:
             for full, part in zip(
                 out, self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring), strict=True
             ):
                 full[sel] = part
-        return tuple(x.reshape(n, c, k) for x in out)
+        return Prediction(*(x.reshape(n, c, k) for x in out))
 
     def _reserve_now(self, s: ShieldState, action: np.ndarray) -> np.ndarray:
         """The reserve (N,) at the first instant of a step of ``action`` (N, 4), normalized
         (``_predict_rows``' first sample, which depends on neither backup nor horizon)."""
         braking = np.full(s.n, _FRACTIONS[0])
-        return self._predict_rows(s, action * self.scale, braking, 0.0, 0.0, first_only=True)[2]
+        return self._predict_rows(s, action * self.scale, braking, 0.0, 0.0, first_only=True).first
+
+    @staticmethod
+    def _barriers(pred: Prediction, level: np.ndarray, room: np.ndarray, keep: np.ndarray) -> np.ndarray:
+        """Where a plan (``pred``: (N, C, backups)) keeps each crane's (N,) reserve level,
+        swing room (``swing_room``) and settled reserve ``keep`` (the pose where it stops
+        may not be less stable at rest than the current one is, or than the buffer)."""
+        per_crane = (slice(None), *([None] * (pred.reserve.ndim - 1)))
+        return (pred.reserve >= level[per_crane]) & (pred.swing <= room[per_crane]) & (pred.settled >= keep[per_crane])
 
     def _smooth(self, s: ShieldState, candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
         """(N, C, backups): whether a plan keeps every step change of the action within
@@ -631,9 +722,11 @@ class SafetyFilter:
         s: ShieldState,
         proposed: np.ndarray,
         hold: np.ndarray,
-        level: np.ndarray,
         allowed: np.ndarray,
         plan: np.ndarray,
+        level: np.ndarray,
+        room: np.ndarray,
+        keep: np.ndarray,
     ) -> tuple[np.ndarray, ...]:
         """The cranes whose proposal is not certified: the nearest certified candidate,
         else the replayed backup, else the most stable candidate (module docstring).
@@ -652,9 +745,10 @@ class SafetyFilter:
         # no plan to replay, every plan (the most stable is executed if none certifies)
         mask = smooth | (plan < 0)[:, None, None]
         mask[:, first_brake : first_brake + len(brakes)] = True
-        reserve, margin, _ = self._predict(s, candidates, mask)
+        pred = self._predict(s, candidates, mask)
+        reserve, margin = pred.reserve, pred.margin
         # each candidate's backup: the gentlest that certifies it, else the most stable
-        ok = (reserve >= level[:, None, None]) & smooth
+        ok = self._barriers(pred, level, room, keep) & smooth
         backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
         best = np.take_along_axis(reserve, backup[..., None], axis=2)[..., 0]
         best_margin = np.take_along_axis(margin, backup[..., None], axis=2)[..., 0]

@@ -1,5 +1,6 @@
 """The stability shield: safety on dangerous settings, the physics of its prediction, its API."""
 
+import dataclasses
 import json
 import math
 
@@ -114,7 +115,8 @@ def test_predicted_swing_solves_the_linear_pendulum(pendulum):
     state = ShieldState.from_crane_state(env.unwrapped.crane_state(), 1.0, p.is_double)
     t = shield.dt * np.r_[1:60:2][:, None]
     accel = np.where(t < 0.7, 1.5, -0.8) * np.ones((1, 1))
-    phi = shield._swing(state, t, (accel, np.zeros_like(accel)))[0][:, :, 0]
+    angles, widest = shield._swing(state, t, (accel, np.zeros_like(accel)))
+    phi = angles[0][:, :, 0]
 
     if p.is_double:
         mu = 1.0 / p.m1
@@ -145,6 +147,22 @@ def test_predicted_swing_solves_the_linear_pendulum(pendulum):
     np.testing.assert_allclose(phi.T, np.array(expected), atol=1e-6)
     assert np.abs(phi[0]).max() > 0.1  # the test drives a real swing
 
+    # the free swing from the last state (tip held still) stays within its amplitude bound,
+    # which is exact for the single pendulum swinging in one plane
+    swing = np.zeros_like(state.swing)
+    swing[0, :, 0], swing[2, :, 0] = y[:n], y[n:]
+    bound = shield.free_swing(dataclasses.replace(state, swing=swing))[0]
+    free = 0.0
+    for _ in range(20000):  # 20 s
+        k1 = f(y, 0.0)
+        k2 = f(y + h / 2 * k1, 0.0)
+        k3 = f(y + h / 2 * k2, 0.0)
+        k4 = f(y + h * k3, 0.0)
+        y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        free = max(free, abs(y[0]), abs(y[:n].sum()))  # upper segment, lower one's angle
+    assert free <= bound + 1e-6 and widest[0] >= bound - 1e-9
+    assert free > (0.999 if n == 1 else 0.8) * bound, (free, bound)
+
 
 def test_batched_prediction_equals_one_by_one_and_is_deterministic():
     env = StabilityShield(gymnasium.make("MobileBoomCraneDoublePendulum-v0"))
@@ -166,9 +184,9 @@ def test_batched_prediction_equals_one_by_one_and_is_deterministic():
     full = env.shield._predict(batch, actions[None])
     mask = np.random.default_rng(1).random(full[0].shape) < 0.3
     part = env.shield._predict(batch, actions[None], mask)
-    for x, y in zip(full, part, strict=True):
+    for name, x, y in zip(full._fields, full, part, strict=True):
         np.testing.assert_array_equal(x[mask], y[mask])
-        assert np.all(y[~mask] == -np.inf)
+        assert np.all(y[~mask] == (np.inf if name == "swing" else -np.inf))  # fails every barrier
 
 
 @pytest.mark.parametrize("threshold", [float("nan"), -1.0, 1e5, True, "3"])
@@ -434,3 +452,66 @@ def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
         checked += 1
     assert gained > 5.0  # the linear prediction is the less conservative where it is trusted
     env.close()
+
+
+def _pump(env, steps):
+    """Slew at full acceleration in phase with the double pendulum's first mode (a
+    resonant pump), the boom over the rear; the widest free swing [rad] seen and the end."""
+    base = env.unwrapped
+    f = env.shield if isinstance(env, StabilityShield) else StabilityShield(env).shield
+    env.reset(seed=0, options={"payload_mass": 1.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0})
+    w = f.modes(1.5)[0][0, 0]
+    widest, info = 0.0, {}
+    for k in range(steps):
+        *_, terminated, truncated, info = env.step(np.array([0, 0, np.sign(math.sin(w * k * base.dt)), 0], np.float32))
+        state = ShieldState.from_crane_state(base.crane_state(), 1.5, True)
+        widest = max(widest, float(f.free_swing(state)[0]))
+        if terminated or truncated:
+            break
+    return widest, info.get("termination_reason")
+
+
+def test_a_pumped_double_pendulum_is_held_near_its_swing_cap(monkeypatch):
+    """A resonant slew pumps the double pendulum over and tips the crane; shielded, the
+    free swing stays near SWING_CAP (the linear model's mismatch lets it creep a little
+    above: results/shield/README.md) and nothing tips; without the cap the shield lets
+    the swing grow far wider (each step certified)."""
+    from crane_gym.wrappers.shield import SWING_CAP
+
+    widest, end = _pump(gymnasium.make("MobileBoomCraneDoublePendulum-v0"), 720)
+    assert end == "bucking" and widest > 1.0
+    cap = SWING_CAP["double"]
+    widest, end = _pump(StabilityShield(gymnasium.make("MobileBoomCraneDoublePendulum-v0")), 720)
+    assert end != "bucking" and cap - 0.05 < widest < 1.0, widest
+    monkeypatch.setitem(SWING_CAP, "double", None)
+    uncapped, _ = _pump(StabilityShield(gymnasium.make("MobileBoomCraneDoublePendulum-v0")), 720)
+    assert uncapped > widest + 0.5, uncapped
+
+
+def test_a_crane_below_the_buffer_does_not_ratchet_toward_tipping(monkeypatch):
+    """Below the buffer a slew toward a less stable pose is refused outright: the reserve
+    at rest of the pose never falls, nothing is infeasible. Without the settled-reserve
+    barrier each step's creep stays within its level and the steps add up."""
+    import crane_gym.wrappers.shield as shield_module
+
+    def lowest_rest_reserve():
+        env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+        base = env.unwrapped
+        env.reset(seed=0, options={"payload_mass": 2.4, "alpha": 0.5, "beta": 0.6 * math.pi, "heading": 0.0})
+
+        def rest():
+            return float(env.shield.reserve_at_rest(ShieldState.from_crane_state(base.crane_state(), 2.4, False))[0])
+
+        start = lowest = rest()
+        for _ in range(240):
+            *_, info = env.step(np.array([0.0, 0.0, -0.3, 0.0], np.float32))  # toward the side
+            assert not info["shield"]["infeasible"] and info.get("termination_reason") != "bucking"
+            lowest = min(lowest, rest())
+        assert start < env.shield.threshold_n  # below the buffer
+        return start, lowest
+
+    start, lowest = lowest_rest_reserve()
+    assert lowest >= start - 0.01, (start, lowest)
+    monkeypatch.setattr(shield_module, "SETTLED_SLACK_N", 1e9)  # no settled barrier
+    start, lowest = lowest_rest_reserve()
+    assert lowest < start - 2.0, (start, lowest)
