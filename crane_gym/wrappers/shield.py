@@ -251,6 +251,15 @@ def _amplitude(shapes: np.ndarray, sizes: list[np.ndarray]) -> np.ndarray:
     return np.maximum(np.hypot(*line), np.hypot(*upper))
 
 
+def _modal(s: ShieldState, w: np.ndarray, inverse: np.ndarray) -> list[np.ndarray]:
+    """The swing of ``s`` in modal form, Y = eta + i eta' / w with eta = V^-1 q (``w``,
+    ``inverse``: of :meth:`SafetyFilter.modes`), per direction (phi, theta), each (N, modes)."""
+    return [
+        np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
+        for k in range(2)
+    ]
+
+
 def _columns(tree: Any, idx: np.ndarray, rows: int) -> Any:
     """``tree`` (nested tuples of arrays whose last axis is ``rows``, and of constants)
     with only the rows ``idx`` of each array."""
@@ -437,10 +446,7 @@ class SafetyFilter:
         big_c = np.exp(-1j * wt)
         small_c = np.exp(-1j * np.diff(wt, axis=0, prepend=0.0))
         angles, rates, sizes = [], [], []
-        for k, acc in enumerate(a_tip):  # phi driven by the tip's x acceleration, theta by its y
-            y0 = (
-                np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
-            )
+        for acc, y0 in zip(a_tip, _modal(s, w, inverse), strict=True):  # phi: the tip's x acceleration, theta: y
             y = big_c * (y0[None] + np.cumsum((1.0 - small_c) * gain[None] * acc[:, :, None] / big_c, axis=0))
             angles.append(np.einsum("rsm,trm->str", shapes, y.real))
             rates.append(np.einsum("rsm,trm->str", shapes, w[None] * y.imag))
@@ -566,11 +572,7 @@ class SafetyFilter:
     def free_swing(self, s: ShieldState) -> np.ndarray:
         """(N,) the free swing's amplitude [rad] now (``_amplitude``)."""
         w, shapes, inverse, _ = self.modes(s.payload_mass)
-        y0 = [
-            np.einsum("rms,sr->rm", inverse, s.swing[k]) + 1j * np.einsum("rms,sr->rm", inverse, s.swing[k + 2]) / w
-            for k in range(2)
-        ]
-        return _amplitude(shapes, [np.abs(y) for y in y0])
+        return _amplitude(shapes, [np.abs(y) for y in _modal(s, w, inverse)])
 
     def swing_room(self, s: ShieldState) -> np.ndarray:
         """(N,) the widest free swing [rad] a plan may predict: ``SWING_CAP`` of the
