@@ -6,7 +6,7 @@ pendulums: [single, double]
 models:                 # the full-action PPO agents, each on the pendulum it was trained on
   single: [model:results/models/ppo/seed0]
   double: [model:results/models/ppo_double/seed0]
-episodes: 50            # per cell and arm: 400 shielded (about 15 minutes on 2 cores)
+episodes: 50            # per cell and arm: 400 shielded (about 20 minutes on 2 cores)
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100200            # the seeds after configs/shield/eval.yaml's
 threshold_n: 20.0       # the default buffer

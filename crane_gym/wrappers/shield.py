@@ -280,7 +280,7 @@ class Prediction(NamedTuple):
     margin: np.ndarray  #: worst force-angle margin [rad]
     first: np.ndarray  #: the reserve at the step's first instant [N]
     swing: np.ndarray  #: widest free swing of the states sampled [rad] (``_amplitude``)
-    settled: np.ndarray  #: R_rest of the pose where the backup stops the crane [N]
+    settled: np.ndarray  #: R_rest of the pose where the backup stops the crane [N] (NaN: first only)
 
 
 @dataclass(frozen=True)
@@ -541,8 +541,11 @@ class SafetyFilter:
             amplitude = np.arccos(np.clip(1.0 - 0.5 * widest[beyond] ** 2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
             rows = _columns((nominal, mass, (cart, boom), tip), beyond, len(mass))
             reserve[beyond] = self._cone_reserves(*rows, amplitude)
-        end = configuration(p, drive.alpha[-1], drive.beta[-1], xp=np)  # at rest: the backup's end
-        settled = np.min(self.model.holding_loads(end, mass), axis=0)
+        if first_only:
+            settled = np.full_like(first, np.nan)
+        else:
+            end = configuration(p, drive.alpha[-1], drive.beta[-1], xp=np)  # at rest: the backup's end
+            settled = np.min(self.model.holding_loads(end, mass), axis=0)
         return Prediction(reserve, margin, first, widest_free, settled)
 
     def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
@@ -702,8 +705,11 @@ class SafetyFilter:
         """Where a plan (``pred``: (N, C, backups)) keeps each crane's (N,) reserve level,
         swing room (``swing_room``) and settled reserve ``keep`` (the pose where it stops
         may not be less stable at rest than the current one is, or than the buffer)."""
-        per_crane = (slice(None), *([None] * (pred.reserve.ndim - 1)))
-        return (pred.reserve >= level[per_crane]) & (pred.swing <= room[per_crane]) & (pred.settled >= keep[per_crane])
+        return (
+            (pred.reserve >= level[:, None, None])
+            & (pred.swing <= room[:, None, None])
+            & (pred.settled >= keep[:, None, None])
+        )
 
     def _smooth(self, s: ShieldState, candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
         """(N, C, backups): whether a plan keeps every step change of the action within

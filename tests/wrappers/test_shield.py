@@ -457,8 +457,10 @@ def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
 def _pump(env, steps):
     """Slew at full acceleration in phase with the double pendulum's first mode (a
     resonant pump), the boom over the rear; the widest free swing [rad] seen and the end."""
+    from crane_gym.wrappers import SafetyFilter
+
     base = env.unwrapped
-    f = env.shield if isinstance(env, StabilityShield) else StabilityShield(env).shield
+    f = SafetyFilter(base.params, base.limits, base.dt)
     env.reset(seed=0, options={"payload_mass": 1.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0})
     w = f.modes(1.5)[0][0, 0]
     widest, info = 0.0, {}
