@@ -15,7 +15,7 @@ the wheels away from that edge carry (``StabilityModel.holding_loads``; checked 
 the simulated tyre forces at rest in ``tests/wrappers/test_shield.py``). A plan is
 certified when its predicted worst *holding-load reserve* stays at or above the level
 
-    L = min(threshold_n, max(FLOOR_N, (1 - recovery_fraction) R_rest) + E)
+    L = min(threshold_n, max(FLOOR_N, (1 - recovery_fraction) R_rest)) + E
 
 with R_rest the reserve of the current pose at rest (payload hanging still) and E the
 unmodelled excursion below. Far from tipping this is the buffer ``threshold_n``; in a
@@ -55,8 +55,9 @@ What the prediction leaves out, and how the filter covers it:
   the buffer; at rest the zero action keeps R_rest and passes.
 * **The excursion E**: where the measured reserve (the simulated wheel loads, the
   reduced model's in the fast env) is below the model's for the current state, the
-  difference is added to the level and forgotten with time constant
-  ``EXCURSION_MEMORY_S``.
+  difference is added to the level, on top of the buffer too (a crane ringing on three
+  wheels is farther from tipping in the model than on its springs), and forgotten with
+  time constant ``EXCURSION_MEMORY_S``.
 
 The prediction, from a :class:`ShieldState` (one crane or a batch, each with its own
 candidates and backups, all in one set of numpy calls):
@@ -632,7 +633,7 @@ class SafetyFilter:
         # instant) above the measured one, remembered with EXCURSION_MEMORY_S
         excursion = np.nan_to_num(np.maximum(self._reserve_now(s, hold) - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
-        level = np.minimum(self.threshold_n, self.levels(s, at_rest) + self._excursion)
+        level = self.levels(s, at_rest) + self._excursion
         room, keep = self.swing_room(s), np.minimum(at_rest, self.threshold_n) - SETTLED_SLACK_N
         ok = self._barriers(pred, level, room, keep)[:, 0] & smooth[:, 0]
         passed = ok.any(axis=1)
