@@ -89,8 +89,10 @@ class SafetyStats(BaseCallback):
 
 class StoreExecutedActions(BaseCallback):
     """Replace each stored action by ``info["shield"]["executed"]`` (every env of the
-    VecEnv must be a :class:`~crane_gym.wrappers.StabilityShield`) and its log-probability
-    by the policy's for that action. For on-policy algorithms; pass as ``callback=``."""
+    VecEnv must be a :class:`~crane_gym.wrappers.StabilityShield`, or the fast vector env
+    through :class:`~crane_gym.wrappers.VectorStabilityShield` and ``SB3VecEnvAdapter``) and
+    its log-probability by the policy's for that action. For on-policy algorithms; pass as
+    ``callback=``, or set ``store_executed: true`` in a training config."""
 
     def _on_step(self) -> bool:
         infos = self.locals["infos"]

@@ -70,6 +70,9 @@ class TrainConfig:
     fast: bool = False  #: train on the batched fast env (``MobileBoomCraneFast-v0``), n_envs in one process
     shield: bool = False  #: train through the stability shield
     shield_threshold_n: float = DEFAULT_THRESHOLD_N  #: its holding-load buffer [N]
+    #: with ``shield``, the learner stores the action the shield executed, not the one the
+    #: policy proposed (``agents.callbacks.StoreExecutedActions``)
+    store_executed: bool = False
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -94,9 +97,11 @@ class TrainConfig:
         as_choice(self.pendulum, "pendulum", PENDULUMS)
         if not isinstance(self.shield, bool):
             raise ConfigError("shield", f"expected true or false, got {self.shield!r}")
-        for name in ("fast", "normalize"):
+        for name in ("fast", "normalize", "store_executed"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
+        if self.store_executed and not self.shield:
+            raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))

@@ -123,7 +123,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.callbacks import SafetyStats
+    from agents.callbacks import SafetyStats, StoreExecutedActions
 
     torch.set_num_threads(cfg.torch_threads)
     init = None if resume else cfg.check_init_from()
@@ -168,6 +168,8 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     if init is not None:  # fine-tuning: this config's PPO, starting from init_from's weights
         model.policy.load_state_dict(PPO.load(init / "model.zip", device="cpu").policy.state_dict())
     callbacks = [SafetyStats(run_dir / "episodes.csv", append=resume)]
+    if cfg.store_executed:
+        callbacks.append(StoreExecutedActions())
     if cfg.checkpoint_freq:
         callbacks.append(
             CheckpointCallback(

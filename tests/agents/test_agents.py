@@ -43,6 +43,8 @@ def test_committed_train_configs_load(path):
         ({"fast": True, "residual": "zv"}, "residual"),
         ({"torch_threads": 0}, "torch_threads"),
         ({"init_from": 5}, "init_from"),
+        ({"store_executed": True}, "store_executed"),
+        ({"shield": True, "store_executed": "yes"}, "store_executed"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):

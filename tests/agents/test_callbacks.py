@@ -48,6 +48,22 @@ def test_the_buffer_holds_executed_actions_with_their_log_probs():
     assert np.all(np.abs(actions) <= 1.0)  # executed actions; a unit Gaussian's samples leave [-1, 1]
 
 
+def test_the_fast_envs_batched_shield_stores_executed_actions():
+    """The same through ``VectorStabilityShield`` on the fast env (``SB3VecEnvAdapter``
+    gives each env's info its shield report), where the shield does change actions."""
+    from agents.config import load_train_config
+    from agents.train import make_venv
+
+    cfg = load_train_config("configs/train/ppo_full.yaml").replace(
+        shield=True, store_executed=True, payload_mass=(2.0, 2.5), n_envs=8, eval_freq=0, checkpoint_freq=0
+    )
+    model = PPO("MlpPolicy", make_venv(cfg, 8, 0), n_steps=16, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    callback = Checked()
+    model.learn(total_timesteps=128, callback=callback)
+    assert callback.steps == 16
+    assert np.all(np.abs(model.rollout_buffer.actions) <= 1.0)
+
+
 def test_unshielded_envs_are_refused():
     env = DummyVecEnv([lambda: gymnasium.make("MobileBoomCrane-v0")])
     model = PPO("MlpPolicy", env, n_steps=8, batch_size=8, n_epochs=1, seed=0, device="cpu")
