@@ -388,6 +388,34 @@ def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees():
         VectorStabilityShield(gymnasium.make_vec("CartPole-v1", num_envs=2))
 
 
+def test_an_unmodelled_excursion_lifts_the_level_above_the_buffer_and_is_forgotten():
+    """Far from tipping (R_rest well above the buffer), a measured reserve below the
+    model's raises the level L = min(buffer, (1 - r) R_rest) + E above the buffer itself;
+    measured again as the model has it, E decays with ``EXCURSION_MEMORY_S``."""
+    from crane_gym.wrappers import SafetyFilter
+    from crane_gym.wrappers.shield import EXCURSION_MEMORY_S
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    env.reset(seed=0, options={"payload_mass": 0.5, "alpha": 0.8, "beta": math.pi, "heading": 0.0})
+    base = env.unwrapped
+    state = ShieldState.from_crane_state(base.crane_state(), 0.5, False)
+    zero = np.zeros((1, 4))
+
+    def level(*offsets):
+        f = SafetyFilter(base.params, base.limits, base.dt)
+        for dr in offsets:
+            _, report = f.filter_batch(dataclasses.replace(state, measured_reserve=state.measured_reserve - dr), zero)
+        return report["level_n"][0]
+
+    assert level(0.0) == pytest.approx(DEFAULT_THRESHOLD_N, abs=1e-9)  # measured at or above the model
+    e = level(15.0) - DEFAULT_THRESHOLD_N
+    assert e > 10.0  # the excursion is added on top of the buffer
+    assert level(25.0) - DEFAULT_THRESHOLD_N == pytest.approx(e + 10.0, abs=1e-9)
+    assert level(15.0, 0.0) - DEFAULT_THRESHOLD_N == pytest.approx(
+        e * math.exp(-base.dt / EXCURSION_MEMORY_S), abs=1e-9
+    )
+
+
 def test_nothing_certified_replays_the_backup_of_the_last_plan():
     """After a certified step, a proposal nothing certifies makes the filter brake (the
     backup of the last plan, ``replay``), not go infeasible; after ``reset`` there is no
