@@ -113,6 +113,14 @@ after an infeasible one) is the most stable candidate executed (among those with
 Which backup certified the executed plan (the gentlest that does) and when it takes
 over (``switch_time_s``: one control step; 0 for a replay) are reported.
 
+**Recovery** (``recover=True``, off by default until the stress evaluation of
+results/shield/ is rerun with it): the candidates also include slewing and luffing up
+the gradient of R_rest (``RECOVERY_RATES``, ``RECOVERY_STEPS``: a creep, braking the base),
+and a crane below the buffer (R_rest < ``threshold_n``) that would be held (braking or
+the zero action chosen) executes the first certified of them instead, so that a start
+the buffer would freeze moves toward a pose where the proposals certify again
+(``recovering`` in the report). Each must pass the same barriers as any candidate.
+
 Which action a learner sees: stable-baselines3 stores the action its policy proposed
 (the wrapper sits inside the env), so PPO learns as if its action had been executed
 while the shield quietly corrected it, and may come to lean on the shield;
@@ -124,7 +132,7 @@ why it matters).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import gymnasium as gym
@@ -193,6 +201,16 @@ BACKUPS: dict[str, float] = {"brake_half": 0.5, "brake_full": 1.0}
 _FRACTIONS = np.array(list(BACKUPS.values()))
 _NAMES = (*BACKUPS, "")  # index -1: none
 _SCALES = (0.75, 0.5, 0.25)
+#: With ``recover``: the recovery candidates slew and luff up the gradient of the reserve
+#: at rest toward these fractions of the rate limits (braking the base), each reached from
+#: the last action by a step of these fractions of the allowed step (a creep: each change
+#: of the action kicks the crane on its springs), the gradient taken by central
+#: differences of ``RECOVERY_STEP_RAD`` and counted as a full direction from
+#: ``RECOVERY_GRADIENT_N_PER_RAD``.
+RECOVERY_RATES = (0.5, 0.25)
+RECOVERY_STEPS = (1.0, 0.25)
+RECOVERY_STEP_RAD = 0.01
+RECOVERY_GRADIENT_N_PER_RAD = 10.0
 _JERKS = (0.1, 0.25, 0.5, 1.0)  # the proposal reached from the last action by steps of at most these
 
 
@@ -297,6 +315,7 @@ class ShieldReport:
     switch_time_s: float  #: when that backup takes over: one control step, 0 for a replay
     replay: bool  #: nothing new certified: the last certified plan's backup was executed
     level_n: float  #: the reserve the plan had to keep (``L``, module docstring)
+    recovering: bool  #: a recovery candidate was executed (``recover``, module docstring)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -314,7 +333,10 @@ class SafetyFilter:
         dt: float,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
+        recover: bool = False,
     ) -> None:
+        if not isinstance(recover, bool):
+            raise UserError(f"recover: must be true or false, got {recover!r}")
         for name, value, high, unit in (
             ("threshold_n", threshold_n, 1e4, "a number of newtons"),
             ("recovery_fraction", recovery_fraction, 1.0, "a fraction"),
@@ -323,6 +345,7 @@ class SafetyFilter:
                 raise UserError(f"{name}: must be {unit} in [0, {high:g}), got {value!r}")
         self.params, self.limits, self.dt = params, limits, dt
         self.threshold_n, self.recovery_fraction = float(threshold_n), float(recovery_fraction)
+        self.recover = recover
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
         self._plan = np.full(1, -1)  # per crane: index into BACKUPS of its certified plan, -1: none
@@ -641,7 +664,7 @@ class SafetyFilter:
         idx = np.arange(n)
         executed, used = proposed.copy(), np.where(passed, gentlest, -1)
         predicted, predicted_margin = reserve[idx, 0, gentlest], margin[idx, 0, gentlest]
-        replay, infeasible = np.zeros(n, bool), np.zeros(n, bool)
+        replay, infeasible, recovering = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool)
         rest = np.flatnonzero(~passed)
         if rest.size:
             found = self._search(
@@ -653,8 +676,12 @@ class SafetyFilter:
                 level[rest],
                 room[rest],
                 keep[rest],
+                at_rest[rest],
             )
-            executed[rest], used[rest], predicted[rest], predicted_margin[rest], replay[rest], infeasible[rest] = found
+            executed[rest], used[rest], predicted[rest], predicted_margin[rest], replay[rest], infeasible[rest] = found[
+                :6
+            ]
+            recovering[rest] = found[6]
         self._plan = used.copy()
         correction = np.linalg.norm(executed - proposed, axis=1)
         report = {
@@ -669,6 +696,7 @@ class SafetyFilter:
             "switch_time_s": np.where(replay | infeasible, 0.0, self.dt),
             "replay": replay,
             "level_n": level,
+            "recovering": recovering,
         }
         return executed, report
 
@@ -736,18 +764,31 @@ class SafetyFilter:
         level: np.ndarray,
         room: np.ndarray,
         keep: np.ndarray,
+        at_rest: np.ndarray,
     ) -> tuple[np.ndarray, ...]:
         """The cranes whose proposal is not certified: the nearest certified candidate,
-        else the replayed backup, else the most stable candidate (module docstring).
-        Returns the executed actions, the backup used (-1: none), its predicted reserve
-        and margin, and the replay and infeasible flags."""
+        else the replayed backup, else the most stable candidate (module docstring); with
+        ``recover``, a crane below the buffer that would be held (braking or the zero
+        action chosen) executes a certified recovery candidate instead. Returns the
+        executed actions, the backup used (-1: none), its predicted reserve and margin,
+        and the replay, infeasible and recovering flags."""
         n = s.n
         brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         reached = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
         first_brake = 1 + len(_SCALES) + len(zeroed)  # where the brakes are among the candidates
+        recovery = self._recovery_candidates(s, hold, allowed) if self.recover else []
         candidates = np.stack(
-            [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *reached], axis=1
+            [
+                proposed,
+                *(c * proposed for c in _SCALES),
+                *zeroed,
+                *brakes,
+                np.zeros_like(proposed),
+                *reached,
+                *recovery,
+            ],
+            axis=1,
         )
         smooth = self._smooth(s, candidates, hold, allowed)
         # predicted: the plans that may certify, the brakes (replayed) and, for a crane with
@@ -769,6 +810,14 @@ class SafetyFilter:
         tied = best >= best.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         to_brake = np.linalg.norm(candidates - brakes[-1][:, None], axis=2)
         choice = np.where(any_certified, choice, np.argmin(np.where(tied, to_brake, np.inf), axis=1))
+        recovering = np.zeros(n, bool)
+        if recovery:  # below the buffer, held: up the gradient of R_rest instead, if certified
+            first_rec = candidates.shape[1] - len(recovery)
+            held = (choice >= first_brake) & (choice <= first_brake + len(brakes))  # the brakes or zero
+            rec_ok = certified[:, first_rec:]
+            override = any_certified & held & rec_ok.any(axis=1) & (at_rest < self.threshold_n)
+            choice = np.where(override, first_rec + np.argmax(rec_ok, axis=1), choice)
+            recovering = any_certified & (choice >= first_rec)  # also where one is the nearest
         idx = np.arange(n)
         executed = candidates[idx, choice]
         replay = ~any_certified & (plan >= 0)
@@ -777,7 +826,38 @@ class SafetyFilter:
         executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, plan], executed)
         chosen = np.where(replay, first_brake + plan, choice)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
-        return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay
+        return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay, recovering
+
+    def rest_gradient(self, s: ShieldState) -> np.ndarray:
+        """(N, 2): the gradient of R_rest (``reserve_at_rest``) [N/rad] in slew beta and
+        luff alpha, by central differences of ``RECOVERY_STEP_RAD``."""
+        h = RECOVERY_STEP_RAD
+        out = []
+        for name in ("beta", "alpha"):
+            x = getattr(s, name)
+            up = self.reserve_at_rest(replace(s, **{name: x + h}))
+            down = self.reserve_at_rest(replace(s, **{name: x - h}))
+            out.append((up - down) / (2.0 * h))
+        return np.stack(out, axis=-1)
+
+    def _recovery_candidates(self, s: ShieldState, hold: np.ndarray, allowed: np.ndarray) -> list[np.ndarray]:
+        """Per ``RECOVERY_RATES`` fraction c and ``RECOVERY_STEPS`` fraction k, (N, 4): the
+        action that brakes the base and drives slew and luff toward the rates c (limit) g /
+        max(|g|, ``RECOVERY_GRADIENT_N_PER_RAD``) up the gradient g of R_rest, reached from
+        the last action by a step of at most k ``allowed``; the fastest first."""
+        g = self.rest_gradient(s)
+        d = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), RECOVERY_GRADIENT_N_PER_RAD)
+        zero = np.zeros_like(s.v)
+        out = []
+        for c in RECOVERY_RATES:
+            desired = np.stack(
+                [zero, zero, c * self.limits.slew_rate_max * d[:, 0], c * self.limits.luff_rate_max * d[:, 1]], axis=-1
+            )
+            rates = np.stack([s.v, zero, s.beta_dot, s.alpha_dot], axis=-1)
+            target = self._braking(rates - desired, BACKUPS["brake_half"])
+            for k in RECOVERY_STEPS:
+                out.append(hold + np.clip(target - hold, -k * allowed[:, None], k * allowed[:, None]))
+        return out
 
 
 @runtime_checkable
@@ -815,13 +895,14 @@ class StabilityShield(gym.Wrapper):
         env: gym.Env,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
+        recover: bool = False,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not isinstance(base, ShieldableEnv):
             raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
         self.base: ShieldableEnv = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction)
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover)
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
         self.shield.reset()
@@ -862,13 +943,14 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
         env: gym.vector.VectorEnv,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
+        recover: bool = False,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not all(hasattr(base, name) for name in ("crane", "params", "limits", "dt")):
             raise TypeError(f"VectorStabilityShield needs the fast crane vector env, got {type(base).__name__}")
         self.base = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction)
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover)
         self.shield.reset_size(self.num_envs)
         self._ended = np.zeros(self.num_envs, dtype=bool)
 

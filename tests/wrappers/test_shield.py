@@ -51,6 +51,7 @@ def test_a_safe_action_passes_unchanged():
         "switch_time_s",
         "replay",
         "level_n",
+        "recovering",
     }
     assert report["backup"] in BACKUPS and report["switch_time_s"] == env.unwrapped.dt and not report["replay"]
 
@@ -309,6 +310,36 @@ def test_a_start_below_the_buffer_is_never_refused_rest_nor_driven_deeper():
         assert info["shield"]["level_n"] >= first["shield"]["level_n"] - 1e-6
     assert info.get("termination_reason") != "bucking"
     assert env.unwrapped.crane_state().beta > start  # it creeps the right way
+
+
+@pytest.mark.parametrize("recover", [False, True])
+def test_recover_drives_a_held_crane_below_the_buffer_toward_a_stabler_pose(recover):
+    """A heavy payload with the boom to the side (R_rest about 12 N, below the buffer),
+    full throttle proposed: without ``recover`` the shield holds the crane in its pose;
+    with it the boom slews and luffs up the gradient of R_rest, which rises, never
+    infeasible, never bucking."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recover=recover)
+    env.reset(seed=0, options={"payload_mass": 2.4, "alpha": 0.5, "beta": 0.6 * math.pi, "heading": 0.0})
+
+    def at_rest():
+        base = env.unwrapped
+        return env.shield.reserve_at_rest(ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False))[0]
+
+    start, recovering = at_rest(), 0
+    assert start < env.shield.threshold_n
+    for _ in range(240):
+        *_, terminated, truncated, info = env.step(np.array([1.0, 0.0, 0.0, 0.0], np.float32))
+        assert not (terminated or truncated) and not info["shield"]["infeasible"]
+        recovering += info["shield"]["recovering"]
+    if recover:
+        assert recovering > 0 and at_rest() > start + 3.0
+    else:
+        assert recovering == 0 and at_rest() == pytest.approx(start, abs=0.1)
+
+
+def test_recover_must_be_a_bool():
+    with pytest.raises(ValueError, match="recover"):
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recover="yes")
 
 
 def test_a_light_payload_is_left_alone_by_a_smooth_policy():
