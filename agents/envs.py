@@ -83,16 +83,17 @@ def make_env(
     env_kwargs: dict[str, Any] | None = None,
     residual_actions: tuple[str, ...] = ACTIONS,
     residual_phase: str = "all",
+    recover: bool = False,
 ) -> gym.Env:
     """The crane env for ``pendulum`` (``env_kwargs`` passed to it), shielded at
-    ``shield_n`` newtons (None: not), with the residual wrapper on ``residual`` (a
-    baseline name, or None for plain PPO, correcting ``residual_actions`` in
-    ``residual_phase``)."""
+    ``shield_n`` newtons (None: not; ``recover``: the shield's recovery), with the residual
+    wrapper on ``residual`` (a baseline name, or None for plain PPO, correcting
+    ``residual_actions`` in ``residual_phase``)."""
     from crane_gym.wrappers import StabilityShield
 
     env = gym.make(env_id(pendulum), **(env_kwargs or {}))
     if shield_n is not None:
-        env = StabilityShield(env, shield_n)
+        env = StabilityShield(env, shield_n, recover=recover)
     if residual is not None:
         if residual not in BASELINES:
             raise UserError(f"residual: expected one of {', '.join(BASELINES)} or none, got {residual!r}")

@@ -135,10 +135,12 @@ def make(
     env_kwargs: dict[str, Any] | None = None,
     seed: int = 0,
     plan_crane: Any = None,
+    recover: bool = False,
 ) -> tuple[Any, Any]:
     """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
     ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at
-    ``shield_n`` newtons (None: not), and for a run directory the residual wrapper it was
+    ``shield_n`` newtons (None: not; ``recover``: with the shield's recovery), and for a
+    run directory the residual wrapper it was
     trained with. The planners plan for ``plan_crane`` (None: the env's crane,
     ``env_kwargs["crane"]``)."""
     from agents.envs import make_env
@@ -146,12 +148,12 @@ def make(
     check_policy(spec)
     kwargs = dict(env_kwargs or {})
     if not spec.startswith(MODEL):
-        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs)
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs, recover=recover)
         return env, scripted(spec, env, seed, plan_crane)
     agent = load_agent(spec.removeprefix(MODEL))
     cfg = agent.config
     if cfg is None:
-        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs)
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs, recover=recover)
     else:
         if pendulum is not None and pendulum != cfg.pendulum:
             raise UserError(f"pendulum: the model was trained on the {cfg.pendulum} pendulum, not {pendulum}")
@@ -163,6 +165,7 @@ def make(
             kwargs,
             cfg.residual_actions,
             cfg.residual_phase,
+            recover,
         )
     if agent.model.observation_space.shape != env.observation_space.shape:
         env.close()
