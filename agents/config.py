@@ -73,6 +73,7 @@ class TrainConfig:
     #: with ``shield``, the learner stores the action the shield executed, not the one the
     #: policy proposed (``agents.callbacks.StoreExecutedActions``)
     store_executed: bool = False
+    shield_recover: bool = False  #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``)
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -97,11 +98,13 @@ class TrainConfig:
         as_choice(self.pendulum, "pendulum", PENDULUMS)
         if not isinstance(self.shield, bool):
             raise ConfigError("shield", f"expected true or false, got {self.shield!r}")
-        for name in ("fast", "normalize", "store_executed"):
+        for name in ("fast", "normalize", "store_executed", "shield_recover"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
         if self.store_executed and not self.shield:
             raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
+        if self.shield_recover and not self.shield:
+            raise ConfigError("shield_recover", "the shield's recovery: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))

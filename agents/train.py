@@ -54,6 +54,7 @@ def env_factory(cfg: TrainConfig):
             cfg.env_kwargs,
             cfg.residual_actions,
             cfg.residual_phase,
+            cfg.shield_recover,
         )
 
     return make
@@ -79,7 +80,7 @@ def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | Non
     if cfg.shield:  # every env's action through the batched shield (issue 13)
         from crane_gym.wrappers import VectorStabilityShield
 
-        envs = VectorStabilityShield(envs, cfg.shield_threshold_n)
+        envs = VectorStabilityShield(envs, cfg.shield_threshold_n, recover=cfg.shield_recover)
     venv = SB3VecEnvAdapter(envs)
     venv.seed(seed)
     if monitor is not None:
