@@ -8,7 +8,7 @@ pendulums: [single, double]
 models:                 # the full-action PPO agents, each on the pendulum it was trained on
   single: [model:results/models/ppo/seed0]
   double: [model:results/models/ppo_double/seed0]
-episodes: 50            # per cell and arm: 500 shielded
+episodes: 25            # per cell and arm: 250 shielded (the first 25 of eval_more.yaml's seeds)
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100200            # eval_more.yaml's
 threshold_n: 20.0       # the default buffer
