@@ -106,8 +106,8 @@ scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
 normalized actions) is executed; if none is certified, the backup of the last
-certified plan is *replayed* (braking, at whichever of the two fractions is now
-predicted safer; ``replay``); only when there is no plan either (the first step, or
+certified plan is *replayed* (braking at that backup's fraction of the limits, also
+when the brakes are now predicted unsafe; ``replay``); only when there is no plan either (the first step, or
 after an infeasible one) is the most stable candidate executed (among those within
 ``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
 Which backup certified the executed plan (the gentlest that does) and when it takes
