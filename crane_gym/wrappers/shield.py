@@ -107,8 +107,9 @@ limits, the zero action, and the proposal reached from the last action by steps 
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
 normalized actions) is executed; if none is certified, the backup of the last
 certified plan is *replayed* (braking at that backup's fraction of the limits, also
-when the brakes are now predicted unsafe; ``replay``); only when there is no plan either (the first step, or
-after an infeasible one) is the most stable candidate executed (among those within
+when the brakes are now predicted unsafe; ``replay``); only when there is no plan
+either (the first step, or after an infeasible one) is the most stable candidate
+executed (among those within
 ``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
 Which backup certified the executed plan (the gentlest that does) and when it takes
 over (``switch_time_s``: one control step; 0 for a replay) are reported.
@@ -678,10 +679,15 @@ class SafetyFilter:
                 keep[rest],
                 at_rest[rest],
             )
-            executed[rest], used[rest], predicted[rest], predicted_margin[rest], replay[rest], infeasible[rest] = found[
-                :6
-            ]
-            recovering[rest] = found[6]
+            (
+                executed[rest],
+                used[rest],
+                predicted[rest],
+                predicted_margin[rest],
+                replay[rest],
+                infeasible[rest],
+                recovering[rest],
+            ) = found
         self._plan = used.copy()
         correction = np.linalg.norm(executed - proposed, axis=1)
         report = {
@@ -848,12 +854,12 @@ class SafetyFilter:
         g = self.rest_gradient(s)
         d = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), RECOVERY_GRADIENT_N_PER_RAD)
         zero = np.zeros_like(s.v)
+        rates = np.stack([s.v, zero, s.beta_dot, s.alpha_dot], axis=-1)
         out = []
         for c in RECOVERY_RATES:
             desired = np.stack(
                 [zero, zero, c * self.limits.slew_rate_max * d[:, 0], c * self.limits.luff_rate_max * d[:, 1]], axis=-1
             )
-            rates = np.stack([s.v, zero, s.beta_dot, s.alpha_dot], axis=-1)
             target = self._braking(rates - desired, BACKUPS["brake_half"])
             for k in RECOVERY_STEPS:
                 out.append(hold + np.clip(target - hold, -k * allowed[:, None], k * allowed[:, None]))
