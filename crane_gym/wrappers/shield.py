@@ -215,6 +215,13 @@ RECOVERY_GRADIENT_N_PER_RAD = 10.0
 _JERKS = (0.1, 0.25, 0.5, 1.0)  # the proposal reached from the last action by steps of at most these
 
 
+def _rates(s: Any) -> np.ndarray:
+    """The driven rates v, gamma' (0: steering held), beta', alpha' of a CraneState (4,) or
+    ShieldState (N, 4), in the action's order."""
+    zero = np.zeros_like(np.asarray(s.v, dtype=float))
+    return np.stack([np.asarray(x, dtype=float) for x in (s.v, zero, s.beta_dot, s.alpha_dot)], axis=-1)
+
+
 @dataclass(frozen=True)
 class ShieldState:
     """What the filter predicts from, for N cranes (SI, rad; last axis N): the driven
@@ -617,9 +624,7 @@ class SafetyFilter:
         ``fraction`` of their limits, holding the steering: (4,) for a CraneState,
         (N, 4) for a ShieldState (``fraction`` a number or one per crane)."""
         f = np.asarray(fraction, dtype=float)[..., None] if np.ndim(fraction) else fraction
-        zero = np.zeros_like(np.asarray(s.v, dtype=float))
-        rates = np.stack([np.asarray(x, dtype=float) for x in (s.v, zero, s.beta_dot, s.alpha_dot)], axis=-1)
-        return self._braking(rates, f)
+        return self._braking(_rates(s), f)
 
     def _braking(self, rates: Any, fraction: Any) -> np.ndarray:
         """Normalized braking of ``rates`` (v, gamma, beta', alpha' in the last axis; the
@@ -752,7 +757,7 @@ class SafetyFilter:
         its backup's braking action after the step (so a replayed backup is itself a
         step within the limit, executed exactly as certified)."""
         lim = self.limits
-        rates = np.stack([s.v, np.zeros_like(s.v), s.beta_dot, s.alpha_dot], axis=-1)[:, None]  # (N, 1, 4)
+        rates = _rates(s)[:, None]  # (N, 1, 4)
         caps = np.array([lim.speed_max, np.inf, lim.slew_rate_max, lim.luff_rate_max])
         after = np.clip(rates + candidates * self.scale * self.dt, -caps, caps)  # the rates after the step
         jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in _FRACTIONS]
@@ -853,8 +858,7 @@ class SafetyFilter:
         the last action by a step of at most k ``allowed``; the fastest first."""
         g = self.rest_gradient(s)
         d = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), RECOVERY_GRADIENT_N_PER_RAD)
-        zero = np.zeros_like(s.v)
-        rates = np.stack([s.v, zero, s.beta_dot, s.alpha_dot], axis=-1)
+        zero, rates = np.zeros_like(s.v), _rates(s)
         out = []
         for c in RECOVERY_RATES:
             desired = np.stack(
