@@ -12,7 +12,7 @@ from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
 from crane_gym.params import PENDULUMS
 from crane_gym.tasks import RewardWeights
-from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
 RESIDUALS = ("none", *BASELINES)
 
@@ -73,7 +73,9 @@ class TrainConfig:
     #: with ``shield``, the learner stores the action the shield executed, not the one the
     #: policy proposed (``agents.callbacks.StoreExecutedActions``)
     store_executed: bool = False
-    shield_recover: bool = False  #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``)
+    shield_recover: bool = (
+        DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``; with ``shield``)
+    )
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -103,8 +105,6 @@ class TrainConfig:
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
         if self.store_executed and not self.shield:
             raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
-        if self.shield_recover and not self.shield:
-            raise ConfigError("shield_recover", "the shield's recovery: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))

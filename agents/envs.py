@@ -12,6 +12,7 @@ from gymnasium import spaces
 from agents.baselines import BASELINES, PointAndDrive, make_baseline
 from crane_gym import env_id  # importing crane_gym registers the env ids
 from crane_gym.errors import UserError
+from crane_gym.wrappers.shield import DEFAULT_RECOVER
 
 #: The env's action entries, in order (``MobileBoomCraneEnv``'s action table).
 ACTIONS = ("accel", "steer_rate", "slew_accel", "luff_accel")
@@ -83,7 +84,7 @@ def make_env(
     env_kwargs: dict[str, Any] | None = None,
     residual_actions: tuple[str, ...] = ACTIONS,
     residual_phase: str = "all",
-    recover: bool = False,
+    recover: bool = DEFAULT_RECOVER,
 ) -> gym.Env:
     """The crane env for ``pendulum`` (``env_kwargs`` passed to it), shielded at
     ``shield_n`` newtons (None: not; ``recover``: the shield's recovery), with the residual

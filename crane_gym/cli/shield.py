@@ -13,14 +13,21 @@ from crane_gym.params import PENDULUMS
 
 def cmd_shield_eval(args: argparse.Namespace) -> None:
     from crane_gym.experiments.shield import shield_eval
-    from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+    from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
     at_least(args.episodes, "--episodes")
     at_least(args.workers, "--workers")
     mass = tuple(args.payload_mass) if args.payload_mass else None
     threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
     result = shield_eval(
-        args.pendulum, args.policy, args.episodes, mass, threshold, args.seed, args.workers, recover=args.recover
+        args.pendulum,
+        args.policy,
+        args.episodes,
+        mass,
+        threshold,
+        args.seed,
+        args.workers,
+        recover=DEFAULT_RECOVER if args.recover is None else args.recover,
     )
     lines = []
     for arm, r in result.items():
@@ -73,7 +80,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
     p.add_argument("--pendulum", choices=PENDULUMS, default="single")
     p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the calibrated one)")
-    p.add_argument("--recover", action="store_true", help="the shield's recovery below the buffer (off by default)")
+    p.add_argument(
+        "--recover",
+        action=argparse.BooleanOptionalAction,
+        help="the shield's recovery below the buffer (default: on)",
+    )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes")
     p.add_argument("--json", action="store_true", help="the summaries and per-episode records as one JSON line")

@@ -24,6 +24,7 @@ import numpy as np
 
 from agents.baselines import BASELINES
 from crane_gym.errors import UserError
+from crane_gym.wrappers.shield import DEFAULT_RECOVER
 
 SCRIPTED = ("random", "aggressive")
 #: Every named policy (a model is ``model:PATH``).
@@ -135,7 +136,7 @@ def make(
     env_kwargs: dict[str, Any] | None = None,
     seed: int = 0,
     plan_crane: Any = None,
-    recover: bool = False,
+    recover: bool = DEFAULT_RECOVER,
 ) -> tuple[Any, Any]:
     """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
     ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at

@@ -22,7 +22,7 @@ from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import Episode, paired_times, play, run_parallel, summarize
 from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
 
 class Job(NamedTuple):
@@ -31,7 +31,7 @@ class Job(NamedTuple):
     payload_mass: tuple[float, float] | None
     threshold_n: float | None  #: None: unshielded
     seed: int
-    recover: bool = False  #: the shield's recovery (``SafetyFilter``)
+    recover: bool = DEFAULT_RECOVER  #: the shield's recovery (``SafetyFilter``)
 
 
 def run_episode(job: Job) -> Episode:
@@ -64,7 +64,7 @@ def shield_eval(
     seed: int = 0,
     workers: int = 1,
     progress: bool = True,
-    recover: bool = False,
+    recover: bool = DEFAULT_RECOVER,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``:
     with its recovery): each arm's summary and records, and ``shield_time_cost``, the mean
@@ -132,7 +132,7 @@ class EvalConfig:
     payload_mass: tuple[float, float] = (1.5, 2.5)
     seed: int = 100_000  #: first seed (clear of the calibration seeds)
     threshold_n: float = DEFAULT_THRESHOLD_N
-    recover: bool = False  #: the shield's recovery below the buffer (``SafetyFilter``)
+    recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
 
     def __post_init__(self) -> None:
         if not isinstance(self.recover, bool):

@@ -157,6 +157,9 @@ DEFAULT_THRESHOLD_N = 20.0
 #: The fraction of the current pose's reserve at rest by which a plan may lower the
 #: reserve where that is below the buffer (``L`` in the module docstring).
 DEFAULT_RECOVERY_FRACTION = 0.2
+#: Whether a crane held below the buffer is driven up the gradient of its reserve at rest
+#: (``recover``, module docstring).
+DEFAULT_RECOVER = True
 #: The lowest reserve [N] a plan is ever certified with (below every start pose's: the
 #: least reserve at rest over 20,000 default starts is about 3 N).
 FLOOR_N = 1.0
@@ -341,7 +344,7 @@ class SafetyFilter:
         dt: float,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
-        recover: bool = False,
+        recover: bool = DEFAULT_RECOVER,
     ) -> None:
         if not isinstance(recover, bool):
             raise UserError(f"recover: must be true or false, got {recover!r}")
@@ -832,8 +835,12 @@ class SafetyFilter:
         idx = np.arange(n)
         executed = candidates[idx, choice]
         replay = ~any_certified & (plan >= 0)
-        # a replay: the certified plan's backup, braking at its fraction
-        plan = np.maximum(plan, 0)
+        # a replay: a backup of the certified plan, braking at the fraction now predicted
+        # safest (within FALLBACK_TIE_N: the smallest step from the last action)
+        safest = reserve[:, first_brake : first_brake + len(brakes)].max(axis=2)
+        jump = np.stack([np.abs(b - hold).max(axis=1) for b in brakes], axis=1)
+        tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
+        plan = np.where(replay, np.argmin(np.where(tied, jump, np.inf), axis=1), np.maximum(plan, 0))
         executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, plan], executed)
         chosen = np.where(replay, first_brake + plan, choice)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
@@ -905,7 +912,7 @@ class StabilityShield(gym.Wrapper):
         env: gym.Env,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
-        recover: bool = False,
+        recover: bool = DEFAULT_RECOVER,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
@@ -953,7 +960,7 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
         env: gym.vector.VectorEnv,
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
-        recover: bool = False,
+        recover: bool = DEFAULT_RECOVER,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped

@@ -45,7 +45,7 @@ def test_committed_train_configs_load(path):
         ({"init_from": 5}, "init_from"),
         ({"store_executed": True}, "store_executed"),
         ({"shield": True, "store_executed": "yes"}, "store_executed"),
-        ({"shield_recover": True}, "shield_recover"),
+        ({"shield": True, "shield_recover": "on"}, "shield_recover"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -381,8 +381,8 @@ def test_full_action_training_through_the_batched_shield(tmp_path):
     _, _, _, infos = venv.step(np.ones((2, 4), np.float32))
     assert {"intervened", "executed", "backup", "replay"} <= set(infos[0]["shield"])
     assert isinstance(infos[0]["shield"]["intervened"], bool) and infos[0]["shield"]["executed"].shape == (4,)
-    assert not venv.venv.venv.shield.recover
-    assert train.make_venv(cfg.replace(shield_recover=True), 2, 0).venv.venv.shield.recover
+    assert venv.venv.venv.shield.recover  # the default
+    assert not train.make_venv(cfg.replace(shield_recover=False), 2, 0).venv.venv.shield.recover
 
 
 def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):

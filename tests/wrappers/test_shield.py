@@ -247,9 +247,9 @@ def test_shield_eval_cli(capsys):
     assert main(argv) == 0  # one process or two: the same episodes
     assert json.loads(capsys.readouterr().out) == result
     assert main(["shield-eval", "--episodes", "0"]) == 2
-    assert not result["shielded"]["recover"]
-    assert main([*argv, "--recover", "--episodes", "1"]) == 0
-    assert json.loads(capsys.readouterr().out)["shielded"]["recover"]
+    assert result["shielded"]["recover"]  # the default
+    assert main([*argv, "--no-recover", "--episodes", "1"]) == 0
+    assert not json.loads(capsys.readouterr().out)["shielded"]["recover"]
 
 
 def test_configs_are_validated(tmp_path):
@@ -265,7 +265,7 @@ def test_configs_are_validated(tmp_path):
     bad.write_text("models: {triple: [random]}\n")
     with pytest.raises(ConfigError, match="models"):
         load_config(EvalConfig, bad)
-    assert load_config(EvalConfig, "configs/shield/eval_recover.yaml").recover and not evaluation.recover
+    assert load_config(EvalConfig, "configs/shield/eval_recover.yaml").recover and evaluation.recover
     bad.write_text("recover: 1\n")
     with pytest.raises(ConfigError, match="recover"):
         load_config(EvalConfig, bad)
