@@ -73,9 +73,8 @@ class TrainConfig:
     #: with ``shield``, the learner stores the action the shield executed, not the one the
     #: policy proposed (``agents.callbacks.StoreExecutedActions``)
     store_executed: bool = False
-    shield_recover: bool = (
-        DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``; with ``shield``)
-    )
+    #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``; with ``shield``)
+    shield_recover: bool = DEFAULT_RECOVER
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects

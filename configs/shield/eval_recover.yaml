@@ -1,8 +1,8 @@
 # crane-gym shield-eval-all --config configs/shield/eval_recover.yaml --out-dir results/shield/recover
-# The shield's optional recovery (recover: true, crane_gym/wrappers/shield.py) on the
-# seeds of configs/shield/eval_more.yaml (results/shield/more: the same cells without it)
-# and zv, before it becomes the default: safety under the stress policies, and what it
-# gives back of the deliveries held below the buffer.
+# The shield's recovery (recover: true, crane_gym/wrappers/shield.py; now the default)
+# on the first seeds of configs/shield/eval_more.yaml and zv, the sample on which it was
+# first checked before it became the default: safety under the stress policies, and what
+# it gives back of the deliveries held below the buffer.
 policies: [random, aggressive, bang-coast-bang, zv]
 pendulums: [single, double]
 models:                 # the full-action PPO agents, each on the pendulum it was trained on

@@ -106,16 +106,19 @@ scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
 normalized actions) is executed; if none is certified, the backup of the last
-certified plan is *replayed* (braking at that backup's fraction of the limits, also
-when the brakes are now predicted unsafe; ``replay``); only when there is no plan
+certified plan is *replayed* (``replay``): braking at the fraction whose brake is now
+predicted safest, of those within ``FALLBACK_TIE_N`` of it the one nearest the last
+action (also when the brakes are now predicted unsafe: where all plans are predicted
+alike, the gentler step kicks the crane less than full braking of drive, slew and luff
+at once, which lifted a wheel of a crane on three); only when there is no plan
 either (the first step, or after an infeasible one) is the most stable candidate
 executed (among those within
 ``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
 Which backup certified the executed plan (the gentlest that does) and when it takes
 over (``switch_time_s``: one control step; 0 for a replay) are reported.
 
-**Recovery** (``recover=True``, off by default until the stress evaluation of
-results/shield/ is rerun with it): the candidates also include slewing and luffing up
+**Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
+stress evaluation): the candidates also include slewing and luffing up
 the gradient of R_rest (``RECOVERY_RATES``, ``RECOVERY_STEPS``: a creep, braking the base),
 and a crane below the buffer (R_rest < ``threshold_n``) that would be held (braking or
 the zero action chosen) executes the first certified of them instead, so that a start

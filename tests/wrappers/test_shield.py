@@ -474,6 +474,39 @@ def test_nothing_certified_replays_the_backup_of_the_last_plan():
     assert report.infeasible and not report.replay
 
 
+@pytest.mark.parametrize("ahead", [0.0, 10.0])
+def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
+    """A replay brakes at the fraction whose brake is now predicted safest; where both are
+    predicted alike (within FALLBACK_TIE_N), at the one nearer the last action (here the
+    half brake: full braking saturates the drive's step). The predictions of the brakes
+    are set: full braking ``ahead`` newtons above half braking."""
+    from crane_gym.wrappers.shield import BACKUPS
+
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env.reset(seed=0, options=SIDE["single"])
+    for _ in range(3):
+        env.step(np.array([0.2, 0.0, 0.0, 0.0], np.float32))
+    shield, base = env.shield, env.unwrapped
+    shield.threshold_n, shield.recovery_fraction = 9999.0, 0.0  # nothing can certify
+    predict = shield._predict
+
+    def set_brakes(s, candidates, mask=None):
+        pred = predict(s, candidates, mask)
+        reserve = pred.reserve.copy()
+        for name, extra in (("brake_half", 0.0), ("brake_full", ahead)):
+            brake = shield.braking_action(s, np.full(s.n, BACKUPS[name]))
+            reserve[np.all(candidates == brake[:, None], axis=2)] = -50.0 + extra
+        return pred._replace(reserve=reserve)
+
+    monkeypatch.setattr(shield, "_predict", set_brakes)
+    state = base.crane_state()
+    executed, report = shield.filter(state, base.payload_mass, np.ones(4))
+    name = "brake_full" if ahead else "brake_half"
+    assert report.replay and report.backup == name
+    np.testing.assert_allclose(executed, shield.braking_action(state, BACKUPS[name]))
+    assert report.predicted_reserve_n == pytest.approx(-50.0 + ahead)
+
+
 def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
     """SWING_TESTED (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
     (the energy's amplitude): the linear prediction of standing still is within 2 N of
