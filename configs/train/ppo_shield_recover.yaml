@@ -1,10 +1,9 @@
 # python -m agents.train --config configs/train/ppo_shield_recover.yaml --seed 0 --out results/models/ppo_shield_recover/seed0
 # As ppo_shield_executed.yaml (ppo/seed0 fine-tuned through the batched shield on 512
 # fast envs, the learner storing the action the shield executed), with the shield's
-# recovery below the buffer (now the default): a start the
-# buffer holds is driven toward a more stable pose, and the policy, credited with the
-# executed recovery steps, can learn to propose them. 1M steps: about 20-30 minutes on
-# one core.
+# recovery below the buffer (now the default): a start the buffer holds is driven
+# toward a more stable pose, and the policy, credited with the executed recovery steps,
+# can learn to propose them. 1M steps: about 20-30 minutes on one core.
 pendulum: single
 fast: true
 shield: true

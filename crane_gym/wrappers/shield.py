@@ -36,7 +36,8 @@ What the prediction leaves out, and how the filter covers it:
   one kick, worst on three wheels. So the action may change by at most
   R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) per step (normalized, largest
   component; at least 0.1), and into the plan's backup by at most ``BACKUP_JERK`` times
-  that (so a replayed backup is executed exactly as certified): a light payload far from
+  that (so the backup a replay executes is a small step too, unless the other fraction
+  is now predicted safer): a light payload far from
   tipping moves freely, a heavy one near tipping only smoothly (near the edge it
   creeps); the proposal reached by such steps is a candidate.
 * **The double pendulum's whip.** The cone bound (below) takes hook and payload as one
@@ -761,7 +762,7 @@ class SafetyFilter:
         """(N, C, backups): whether a plan keeps every step change of the action within
         ``allowed`` (N,): from the last action to the candidate (N, C, 4), and from it to
         its backup's braking action after the step (so a replayed backup is itself a
-        step within the limit, executed exactly as certified)."""
+        step within the limit)."""
         lim = self.limits
         rates = _rates(s)[:, None]  # (N, 1, 4)
         caps = np.array([lim.speed_max, np.inf, lim.slew_rate_max, lim.luff_rate_max])
