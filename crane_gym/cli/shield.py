@@ -79,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
     p.add_argument("--pendulum", choices=PENDULUMS, default="single")
-    p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the calibrated one)")
+    p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the shield's, DEFAULT_THRESHOLD_N)")
     p.add_argument(
         "--recover",
         action=argparse.BooleanOptionalAction,
