@@ -126,9 +126,8 @@ def test_a_dead_worker_leaves_no_results_file(tmp_path, monkeypatch):
     from crane_gym.experiments.rollout import WorkerDied
 
     monkeypatch.setattr(shield, "run_episode", _dies_on_three)
-    monkeypatch.setattr(
-        shield, "Job", lambda pendulum, policy, mass, threshold, seed, *rest: seed
-    )  # the job is its seed
+    # the job is its seed
+    monkeypatch.setattr(shield, "Job", lambda pendulum, policy, mass, threshold, seed, *rest: seed)
     cfg = shield.EvalConfig(policies=("random",), pendulums=("single",), episodes=6, seed=0)
     with pytest.raises(WorkerDied):
         shield.evaluate_all(cfg, tmp_path, "test", workers=2, progress=False)
