@@ -35,7 +35,10 @@ What the prediction leaves out, and how the filter covers it:
   springs, and changes at every step (a random policy's) pump that ringing far beyond
   one kick, worst on three wheels. So the action may change by at most
   R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) per step (normalized, largest
-  component; at least 0.1), and into the plan's backup by at most ``BACKUP_JERK`` times
+  component; at least 0.1), on three wheels (a measured wheel load below ``LIFTED_N``)
+  with m + ``JERK_MASS_KG`` taken as at least ``THREE_WHEEL_MASS_KG`` (there the crane
+  rocks on its springs whatever the payload: a light payload's full step lifted a second
+  wheel), and into the plan's backup by at most ``BACKUP_JERK`` times
   that (so the backup a replay executes is a small step too, unless the other fraction
   is now predicted safer): a light payload far from
   tipping moves freely, a heavy one near tipping only smoothly (near the edge it
@@ -200,6 +203,12 @@ EXCURSION_MEMORY_S = 1.0
 #: heavier the load (module docstring).
 JERK_N_PER_KG = 45.0
 JERK_MASS_KG = 0.3
+#: On three wheels (a measured wheel load below ``LIFTED_N``) the crane rocks on its
+#: springs about the other three, whatever the payload: there the step limit takes
+#: m + JERK_MASS_KG as at least ``THREE_WHEEL_MASS_KG`` (module docstring). At most
+#: 1.5 + JERK_MASS_KG, so that a heavy payload's (>= 1.5 kg) limit is the same.
+LIFTED_N = 1.0
+THREE_WHEEL_MASS_KG = 1.2
 #: The switch to a backup may change the action by this many times the allowed step.
 BACKUP_JERK = 3.0
 #: Control steps between the rollout's samples after the first step.
@@ -247,6 +256,8 @@ class ShieldState:
     #: (N,) the least load [N] of the wheels off a support edge, measured (the simulated
     #: tyre forces); NaN: not measured
     measured_reserve: np.ndarray
+    #: (N,) the least load [N] of the four wheels, measured; NaN: not measured
+    measured_least_wheel: np.ndarray
 
     @classmethod
     def from_crane_state(cls, s: CraneState, payload_mass: float, is_double: bool) -> ShieldState:
@@ -256,12 +267,14 @@ class ShieldState:
         else:
             swing = [(s.phi,), (s.theta,), (s.phi_dot,), (s.theta_dot,)]
         one = (s.v, s.gamma, s.beta, s.beta_dot, s.alpha, s.alpha_dot)
+        forces = np.array(s.wheel_forces, dtype=float)[:, None]
         return cls(
             *(np.array([x], dtype=float) for x in one),
             np.array(s.drive_accelerations, dtype=float)[:, None],
             np.array(swing, dtype=float)[:, :, None],
             np.array([payload_mass], dtype=float),
-            far_wheel_reserves(np.array(s.wheel_forces, dtype=float)[:, None]).min(axis=0),
+            far_wheel_reserves(forces).min(axis=0),
+            forces.min(axis=0),
         )
 
     @property
@@ -659,7 +672,9 @@ class SafetyFilter:
         hold = np.clip(s.accel.T / self.scale, -1.0, 1.0)  # the last step's accelerations, held
         at_rest = self.reserve_at_rest(s)
         # the largest step change of the action (|a - a_last|, normalized) a plan may make here
-        allowed = np.clip(at_rest / (JERK_N_PER_KG * (s.payload_mass + JERK_MASS_KG)), _JERKS[0], 2.0)
+        inertia = s.payload_mass + JERK_MASS_KG
+        inertia = np.where(s.measured_least_wheel < LIFTED_N, np.maximum(inertia, THREE_WHEEL_MASS_KG), inertia)
+        allowed = np.clip(at_rest / (JERK_N_PER_KG * inertia), _JERKS[0], 2.0)
         smooth = self._smooth(s, proposed[:, None], hold, allowed)  # (N, 1, backups)
         # the proposal's plans where smooth, over the horizon of the proposal's and the held action's
         mask = np.concatenate([smooth, np.zeros_like(smooth)], axis=1)
@@ -994,6 +1009,7 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
             angles,
             np.array(crane.payload_mass, dtype=float),
             readout.loads.reserves.min(axis=0),
+            readout.loads.wheel_forces.min(axis=0),
         )
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:

@@ -362,6 +362,37 @@ def test_a_light_payload_is_left_alone_by_a_smooth_policy():
     assert interventions <= 0.05 * steps
 
 
+def test_on_three_wheels_a_light_payload_steps_as_a_heavier_one():
+    """A crane on three wheels (a measured wheel load below LIFTED_N) may change its
+    action by at most R_rest / (JERK_N_PER_KG max(m + JERK_MASS_KG, THREE_WHEEL_MASS_KG))
+    per step: a light payload's full step from rest is cut there and passes on four
+    wheels; a heavy payload's limit does not depend on it."""
+    from crane_gym.wrappers import SafetyFilter
+    from crane_gym.wrappers.shield import JERK_MASS_KG, JERK_N_PER_KG, LIFTED_N, THREE_WHEEL_MASS_KG
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    rng = np.random.default_rng(3)
+
+    def filtered(options, least_wheel, action):
+        env.reset(seed=0, options=options)
+        base = env.unwrapped
+        state = ShieldState.from_crane_state(base.crane_state(), options["payload_mass"], False)
+        f = SafetyFilter(base.params, base.limits, base.dt)
+        state = dataclasses.replace(state, measured_least_wheel=np.array([least_wheel]))
+        executed, _ = f.filter_batch(state, np.asarray(action)[None])
+        return executed[0], f.reserve_at_rest(state)[0]
+
+    light = {"payload_mass": 0.3, "alpha": 0.4, "beta": math.pi / 2, "heading": 0.0}
+    four, r_rest = filtered(light, 50.0, [1.0, 0.0, 0.0, 0.0])
+    assert r_rest / (JERK_N_PER_KG * (0.3 + JERK_MASS_KG)) > 1.0  # a full step allowed on four wheels
+    np.testing.assert_array_equal(four, [1.0, 0.0, 0.0, 0.0])
+    three, _ = filtered(light, 0.0, [1.0, 0.0, 0.0, 0.0])
+    assert 0.1 < np.abs(three).max() <= r_rest / (JERK_N_PER_KG * THREE_WHEEL_MASS_KG) + 1e-9
+    heavy = {"payload_mass": 1.6, "alpha": 1.0, "beta": math.pi / 2, "heading": 0.0}
+    for action in rng.uniform(-1, 1, (3, 4)):
+        np.testing.assert_array_equal(filtered(heavy, LIFTED_N + 10.0, action)[0], filtered(heavy, 0.0, action)[0])
+
+
 def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
     """The closed-form worst pull of a pendulum of amplitude A (tension up to
     m g (3 - 2 cos A) anywhere in the cone) against brute force: the payload at every
