@@ -3,7 +3,8 @@
 # (results/models/ppo_double/seed0) fine-tuned through the batched, recovering shield at
 # its default buffer on 512 fast envs, the learner storing the executed action. Its
 # training buckings are compared with ppo_continued_double.yaml's (the same start and
-# budget without the shield). 1M steps: about 30 minutes on one core.
+# budget without the shield). 1M steps: 76 minutes on one core beside two evaluation
+# workers (223 steps/s, results/models/README.md).
 pendulum: double
 fast: true
 shield: true
