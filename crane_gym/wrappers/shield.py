@@ -39,8 +39,9 @@ What the prediction leaves out, and how the filter covers it:
   with m + ``JERK_MASS_KG`` taken as at least ``THREE_WHEEL_MASS_KG`` (there the crane
   rocks on its springs whatever the payload: a light payload's full step lifted a second
   wheel), and into the plan's backup by at most ``BACKUP_JERK`` times
-  that (so the backup a replay executes is a small step too, unless the other fraction
-  is now predicted safer): a light payload far from
+  that (and a replay approaches its brake by steps of at most that: on three wheels a
+  replay that jumped to the other fraction's brake at once lifted a second wheel, in
+  the fast env and in PyBullet): a light payload far from
   tipping moves freely, a heavy one near tipping only smoothly (near the edge it
   creeps); the proposal reached by such steps is a candidate.
 * **The double pendulum's whip.** The cone bound (below) takes hook and payload as one
@@ -110,9 +111,12 @@ scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
 normalized actions) is executed; if none is certified, the backup of the last
-certified plan is *replayed* (``replay``): braking at the fraction whose brake is now
-predicted safest, of those within ``FALLBACK_TIE_N`` of it the one nearest the last
-action (also when the brakes are now predicted unsafe: where all plans are predicted
+certified plan is *replayed* (``replay``): braking at the fraction whose brake,
+sustained (half braking followed by half braking, full by full: a half brake followed
+by full braking would tie with full braking at every step, and put braking off), is
+now predicted safest, of those within ``FALLBACK_TIE_N`` of it the one nearest the last
+action, approached from the last action by steps of at most ``BACKUP_JERK`` times the
+step limit (also when the brakes are now predicted unsafe: where all plans are predicted
 alike, the gentler step kicks the crane less than full braking of drive, slew and luff
 at once, which lifted a wheel of a crane on three); only when there is no plan
 either (the first step, or after an infeasible one) is the most stable candidate
@@ -654,6 +658,16 @@ class SafetyFilter:
         stopping[..., 1] = 0.0
         return -np.clip(stopping, -fraction, fraction) + 0.0
 
+    def step_limit(self, s: ShieldState, at_rest: np.ndarray | None = None) -> np.ndarray:
+        """(N,) the largest step change of the action (|a - a_last|, normalized, largest
+        component) a plan may make: R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) in
+        [0.1, 2], on three wheels m + ``JERK_MASS_KG`` at least ``THREE_WHEEL_MASS_KG``
+        (module docstring); ``at_rest``: R_rest, when already computed."""
+        at_rest = self.reserve_at_rest(s) if at_rest is None else at_rest
+        inertia = s.payload_mass + JERK_MASS_KG
+        inertia = np.where(s.measured_least_wheel < LIFTED_N, np.maximum(inertia, THREE_WHEEL_MASS_KG), inertia)
+        return np.clip(at_rest / (JERK_N_PER_KG * inertia), _JERKS[0], 2.0)
+
     def filter(self, s: CraneState, mass: float, action: Any) -> tuple[np.ndarray, ShieldReport]:
         """The action to execute and a report; a certified action passes unchanged."""
         state = ShieldState.from_crane_state(s, mass, self.params.is_double)
@@ -671,10 +685,7 @@ class SafetyFilter:
         proposed = np.clip(np.asarray(actions, dtype=float).reshape(n, 4), -1.0, 1.0)
         hold = np.clip(s.accel.T / self.scale, -1.0, 1.0)  # the last step's accelerations, held
         at_rest = self.reserve_at_rest(s)
-        # the largest step change of the action (|a - a_last|, normalized) a plan may make here
-        inertia = s.payload_mass + JERK_MASS_KG
-        inertia = np.where(s.measured_least_wheel < LIFTED_N, np.maximum(inertia, THREE_WHEEL_MASS_KG), inertia)
-        allowed = np.clip(at_rest / (JERK_N_PER_KG * inertia), _JERKS[0], 2.0)
+        allowed = self.step_limit(s, at_rest)
         smooth = self._smooth(s, proposed[:, None], hold, allowed)  # (N, 1, backups)
         # the proposal's plans where smooth, over the horizon of the proposal's and the held action's
         mask = np.concatenate([smooth, np.zeros_like(smooth)], axis=1)
@@ -854,16 +865,21 @@ class SafetyFilter:
         idx = np.arange(n)
         executed = candidates[idx, choice]
         replay = ~any_certified & (plan >= 0)
-        # a replay: a backup of the certified plan, braking at the fraction now predicted
-        # safest (within FALLBACK_TIE_N: the smallest step from the last action)
-        safest = reserve[:, first_brake : first_brake + len(brakes)].max(axis=2)
+        # a replay: a backup of the certified plan, braking at the fraction whose brake,
+        # sustained, is now predicted safest (within FALLBACK_TIE_N: the smallest step from
+        # the last action), approached from the last action by steps of BACKUP_JERK allowed
+        safest = np.stack([reserve[:, first_brake + k, k] for k in range(len(brakes))], axis=1)
         jump = np.stack([np.abs(b - hold).max(axis=1) for b in brakes], axis=1)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         plan = np.where(replay, np.argmin(np.where(tied, jump, np.inf), axis=1), np.maximum(plan, 0))
-        executed = np.where(replay[:, None], np.stack(brakes, axis=1)[idx, plan], executed)
-        chosen = np.where(replay, first_brake + plan, choice)
+        ramp = (BACKUP_JERK * allowed)[:, None]
+        ramped = hold + np.clip(np.stack(brakes, axis=1)[idx, plan] - hold, -ramp, ramp)
+        executed = np.where(replay[:, None], ramped, executed)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
-        return executed, used, best[idx, chosen], best_margin[idx, chosen], replay, ~any_certified & ~replay, recovering
+        sustained = first_brake + plan
+        predicted = np.where(replay, reserve[idx, sustained, plan], best[idx, choice])
+        predicted_margin = np.where(replay, margin[idx, sustained, plan], best_margin[idx, choice])
+        return executed, used, predicted, predicted_margin, replay, ~any_certified & ~replay, recovering
 
     def rest_gradient(self, s: ShieldState) -> np.ndarray:
         """(N, 2): the gradient of R_rest (``reserve_at_rest``) [N/rad] in slew beta and

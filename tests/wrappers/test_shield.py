@@ -538,6 +538,62 @@ def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
     assert report.predicted_reserve_n == pytest.approx(-50.0 + ahead)
 
 
+def _replaying(monkeypatch, steps=3, drive=0.2):
+    """A shielded crane (SIDE, single) after ``steps`` certified steps of ``drive``, made
+    so that nothing new certifies (the filter replays); its shield, state and mass."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env.reset(seed=0, options=SIDE["single"])
+    for _ in range(steps):
+        env.step(np.array([drive, 0.0, 0.0, 0.0], np.float32))
+    shield, base = env.shield, env.unwrapped
+    monkeypatch.setattr(shield, "threshold_n", 9999.0)
+    monkeypatch.setattr(shield, "recovery_fraction", 0.0)
+    return shield, base.crane_state(), base.payload_mass
+
+
+def test_a_replay_compares_the_brakes_sustained(monkeypatch):
+    """A replay brakes at the fraction whose brake *followed by itself* is predicted
+    safest. Set here: half braking then full braking is as safe as full braking
+    throughout (-40 N), half braking throughout is 10 N worse; comparing each brake under
+    its best backup would tie and replay the half brake (the smaller step), putting the
+    full brake off step after step."""
+    shield, state, mass = _replaying(monkeypatch)
+    predict = shield._predict
+    half, full = list(BACKUPS).index("brake_half"), list(BACKUPS).index("brake_full")
+
+    def set_brakes(s, candidates, mask=None):
+        pred = predict(s, candidates, mask)
+        reserve = pred.reserve.copy()
+        for name, then_half, then_full in (("brake_half", -50.0, -40.0), ("brake_full", -60.0, -40.0)):
+            rows = np.all(candidates == shield.braking_action(s, np.full(s.n, BACKUPS[name]))[:, None], axis=2)
+            reserve[rows, half], reserve[rows, full] = then_half, then_full
+        return pred._replace(reserve=reserve)
+
+    monkeypatch.setattr(shield, "_predict", set_brakes)
+    _, report = shield.filter(state, mass, np.ones(4))
+    assert report.replay and report.backup == "brake_full"
+    assert report.predicted_reserve_n == pytest.approx(-40.0)
+
+
+def test_a_replay_approaches_its_brake_by_steps_within_the_limit(monkeypatch):
+    """A replay's executed action differs from the last action by at most BACKUP_JERK
+    times the step limit (a jump to full braking lifted a wheel of a crane on three),
+    toward its brake; with a step limit this small the brake itself is farther away."""
+    from crane_gym.wrappers import shield as module
+
+    shield, state, mass = _replaying(monkeypatch, steps=5, drive=1.0)
+    monkeypatch.setattr(module, "JERK_N_PER_KG", 1e6)  # the step limit at its floor, 0.1
+    s = ShieldState.from_crane_state(state, mass, False)
+    hold = np.clip(s.accel.T[0] / shield.scale, -1.0, 1.0)
+    ramp = module.BACKUP_JERK * shield.step_limit(s)[0]
+    executed, report = shield.filter(state, mass, np.ones(4))
+    assert report.replay
+    brake = shield.braking_action(state, BACKUPS[report.backup])
+    assert np.abs(brake - hold).max() > ramp + 0.1  # the limit binds here
+    assert np.abs(executed - hold).max() <= ramp + 1e-9
+    np.testing.assert_allclose(executed, hold + np.clip(brake - hold, -ramp, ramp))
+
+
 def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
     """SWING_TESTED (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
     (the energy's amplitude): the linear prediction of standing still is within 2 N of
