@@ -17,6 +17,8 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
 
     at_least(args.episodes, "--episodes")
     at_least(args.workers, "--workers")
+    if args.fast_envs is not None:
+        at_least(args.fast_envs, "--fast-envs")
     mass = tuple(args.payload_mass) if args.payload_mass else None
     threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
     result = shield_eval(
@@ -28,6 +30,8 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         args.seed,
         args.workers,
         recover=DEFAULT_RECOVER if args.recover is None else args.recover,
+        progress=not args.json,
+        fast_envs=args.fast_envs,
     )
     lines = []
     for arm, r in result.items():
@@ -86,7 +90,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the shield's recovery below the buffer (default: on)",
     )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
-    p.add_argument("--workers", type=int, default=1, help="processes")
+    p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")
+    p.add_argument(
+        "--fast-envs",
+        type=int,
+        metavar="N",
+        help="on the fast env (reduced model), N envs at a time: random, aggressive or a full-action model",
+    )
     p.add_argument("--json", action="store_true", help="the summaries and per-episode records as one JSON line")
     p.set_defaults(func=cmd_shield_eval)
 

@@ -129,6 +129,56 @@ def scripted(name: str, env: Any, seed: int, plan_crane: Any = None) -> Any:
     raise UserError(f"--policy: expected one of {', '.join(NAMES)}, got {name!r}")
 
 
+#: What ``vector`` plays: the policies that need no per-env planner.
+VECTOR = ("random", "aggressive")
+
+
+class _VectorRandom:
+    """Uniform random (N, 4) actions, each env's drawn from a generator seeded with its
+    episode's seed at each reset (so an episode's actions depend on its seed alone)."""
+
+    def __init__(self, n: int) -> None:
+        self.rngs = [np.random.default_rng(0) for _ in range(n)]
+
+    def reset(self, mask: np.ndarray, seeds: list[int | None]) -> None:
+        for i in np.flatnonzero(mask):
+            self.rngs[i] = np.random.default_rng(seeds[i])
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.stack([rng.uniform(-1.0, 1.0, 4) for rng in self.rngs])
+
+
+def vector(spec: str, envs: Any) -> Any:
+    """A policy for the vector env ``envs`` (the fast env): (N, obs) -> (N, 4). ``random``,
+    ``aggressive`` (row by row) or ``model:PATH`` of a full-action model trained on the
+    env's pendulum (a residual agent needs its planner per env: not here)."""
+    check_policy(spec)
+    if spec == "random":
+        return _VectorRandom(envs.num_envs)
+    if spec == "aggressive":
+        from crane_gym.policies import AggressivePolicy
+
+        one = AggressivePolicy.for_env(envs)
+        return lambda obs: np.stack([one(row) for row in obs])
+    if not spec.startswith(MODEL):
+        raise UserError(f"--policy: the vector env plays {', '.join(VECTOR)} or model:PATH, not {spec!r}")
+    agent = load_agent(spec.removeprefix(MODEL))
+    cfg = agent.config
+    if cfg is not None and cfg.residual_name is not None:
+        raise UserError(
+            f"--policy: {spec} is a residual agent on {cfg.residual_name}; the vector env plays full-action models"
+        )
+    pendulum = envs.unwrapped.params.pendulum
+    if cfg is not None and cfg.pendulum != pendulum:
+        raise UserError(f"pendulum: the model was trained on the {cfg.pendulum} pendulum, not {pendulum}")
+    if agent.model.observation_space.shape != envs.single_observation_space.shape:
+        raise UserError(
+            f"--policy: the model takes observations of shape {agent.model.observation_space.shape}, "
+            f"the env gives {envs.single_observation_space.shape}"
+        )
+    return AgentPolicy(agent)
+
+
 def make(
     spec: str,
     pendulum: str | None = None,

@@ -2,7 +2,8 @@
 
 * :func:`play` runs one episode of a policy in an env and returns an :class:`Episode`;
   ``shield-eval``, ``shield-calibrate``, ``agents.evaluate``, ``record`` and the GIFs of
-  a grid all play through it.
+  a grid all play through it; :func:`play_vector` is the same for a vector env (the fast
+  env), one episode per seed (``shield-stress``).
 * :func:`run_parallel` maps a module-level function over jobs in a process pool with a
   progress bar, in order (the same job gives the same result whatever the pool size);
   the episode drivers and the validation sweep run on it.
@@ -122,6 +123,84 @@ def play(
         model=model,
         min_reserve_n=least,
     )
+
+
+def play_vector(
+    envs: Any,
+    policy: Callable[[np.ndarray], Any],
+    seeds: Sequence[int],
+    desc: str = "episodes",
+    progress: bool = True,
+) -> list[Episode]:
+    """:func:`play` for a vector env without autoreset (the fast env,
+    ``autoreset=False``, shielded or not): one episode per seed of ``seeds``, in order,
+    each env reset with the next seed (``options["reset_mask"]``) when its episode ends,
+    so an episode depends on its seed alone. ``policy`` maps the (N, obs) observations to
+    (N, 4) actions; ``policy.reset(mask, seeds)`` is called after each reset where the
+    policy has one (``seeds``: one per env, None where not reset). Returns the episodes in
+    the order of ``seeds``."""
+    from tqdm import tqdm
+
+    n = envs.num_envs
+    if n > len(seeds):
+        raise UserError(f"num_envs: {n} envs for {len(seeds)} episodes")
+    dt = envs.unwrapped.dt
+    current, queue = [int(s) for s in seeds[:n]], [int(s) for s in seeds[n:]]
+    active = np.ones(n, dtype=bool)  # envs with no seed left replay one, ignored, so that each stays valid
+    obs, info = envs.reset(seed=list(current))
+    if hasattr(policy, "reset"):
+        policy.reset(np.ones(n, dtype=bool), list(current))
+    steps, interventions, infeasible, run, longest = (np.zeros(n, dtype=int) for _ in range(5))
+    ret = np.zeros(n)
+    lowest = np.asarray(info["margin_deg"], dtype=float).copy()
+    least = far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0)
+    mass = np.asarray(info["payload_mass"], dtype=float).copy()
+    done: dict[int, Episode] = {}
+    with tqdm(total=len(seeds), desc=desc, unit="episode", disable=not progress, leave=False) as bar:
+        while active.any():
+            obs, reward, terminated, truncated, info = envs.step(np.asarray(policy(obs), dtype=float))
+            steps += 1
+            ret += np.asarray(reward, dtype=float)
+            lowest = np.minimum(lowest, info["margin_deg"])
+            least = np.minimum(least, far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0))
+            if "shield" in info:
+                flag = np.asarray(info["shield"]["infeasible"], dtype=bool)
+                interventions += np.asarray(info["shield"]["intervened"], dtype=bool)
+                infeasible += flag
+                run = np.where(flag, run + 1, 0)
+                longest = np.maximum(longest, run)
+            ended = np.asarray(terminated) | np.asarray(truncated)
+            if not ended.any():
+                continue
+            for i in np.flatnonzero(ended & active):
+                done[current[i]] = Episode(
+                    seed=current[i],
+                    outcome=info["termination_reason"][i] if terminated[i] else "time_limit",
+                    steps=int(steps[i]),
+                    time_s=float(steps[i] * dt),
+                    return_=float(ret[i]),
+                    min_margin_deg=float(lowest[i]),
+                    payload_mass=float(mass[i]),
+                    interventions=int(interventions[i]),
+                    infeasible=int(infeasible[i]),
+                    longest_infeasible=int(longest[i]),
+                    min_reserve_n=float(least[i]),
+                )
+                bar.update()
+                if queue:
+                    current[i] = queue.pop(0)
+                else:
+                    active[i] = False
+            fresh = [current[i] if ended[i] else None for i in range(n)]
+            obs, info = envs.reset(seed=fresh, options={"reset_mask": ended})
+            if hasattr(policy, "reset"):
+                policy.reset(ended, fresh)
+            lowest[ended] = np.asarray(info["margin_deg"], dtype=float)[ended]
+            least[ended] = far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0)[ended]
+            mass[ended] = np.asarray(info["payload_mass"], dtype=float)[ended]
+            for x in (steps, interventions, infeasible, run, longest, ret):
+                x[ended] = 0
+    return [done[s] for s in seeds]
 
 
 def _reserve(info: dict[str, Any]) -> float | None:

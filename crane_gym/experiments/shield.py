@@ -19,7 +19,7 @@ import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
 from crane_gym.experiments.policies import SCRIPTED, check_policy
-from crane_gym.experiments.rollout import Episode, paired_times, play, run_parallel, summarize
+from crane_gym.experiments.rollout import Episode, paired_times, play, play_vector, run_parallel, summarize
 from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
@@ -55,6 +55,34 @@ def arm(episodes: Sequence[Episode]) -> dict[str, Any]:
     return {**summarize(episodes), "records": [e.as_dict(4) for e in episodes]}
 
 
+def fast_arm(
+    pendulum: str,
+    policy: str,
+    seeds: Sequence[int],
+    payload_mass: tuple[float, float] | None,
+    threshold_n: float | None,
+    recover: bool = DEFAULT_RECOVER,
+    num_envs: int = 256,
+    progress: bool = True,
+) -> list[Episode]:
+    """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
+    ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
+    :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
+    unshielded); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s."""
+    from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
+    from crane_gym.experiments.policies import vector
+    from crane_gym.wrappers.shield import VectorStabilityShield
+
+    kwargs = {} if payload_mass is None else {"payload_mass_range": tuple(payload_mass)}
+    envs: Any = MobileBoomCraneFastVecEnv(
+        num_envs=min(num_envs, len(seeds)), autoreset=False, pendulum=pendulum, **kwargs
+    )
+    if threshold_n is not None:
+        envs = VectorStabilityShield(envs, threshold_n, recover=recover)
+    name = "unshielded" if threshold_n is None else "shielded"
+    return play_vector(envs, vector(policy, envs), seeds, f"fast {name} {pendulum} {policy}", progress)
+
+
 def shield_eval(
     pendulum: str,
     policy: str,
@@ -65,14 +93,20 @@ def shield_eval(
     workers: int = 1,
     progress: bool = True,
     recover: bool = DEFAULT_RECOVER,
+    fast_envs: int | None = None,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``:
     with its recovery): each arm's summary and records, and ``shield_time_cost``, the mean
-    delivery times (first: unshielded) over the seeds delivered by both."""
+    delivery times (first: unshielded) over the seeds delivered by both. With
+    ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
+    process, ``workers`` unused), else in PyBullet."""
     check_policy(policy)
     seeds = range(seed, seed + episodes)
     arms = {}
     for name, threshold in (("unshielded", None), ("shielded", threshold_n)):
+        if fast_envs is not None:
+            arms[name] = fast_arm(pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress)
+            continue
         jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover) for s in seeds]
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
@@ -133,10 +167,14 @@ class EvalConfig:
     seed: int = 100_000  #: first seed (clear of the calibration seeds)
     threshold_n: float = DEFAULT_THRESHOLD_N
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
+    #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
+    fast_envs: int | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.recover, bool):
             raise ConfigError("recover", f"expected true or false, got {self.recover!r}")
+        if self.fast_envs is not None:
+            as_int(self.fast_envs, "fast_envs")
         object.__setattr__(self, "policies", _names(self.policies, "policies", None))
         object.__setattr__(self, "pendulums", _names(self.pendulums, "pendulums", PENDULUMS))
         if self.models is not None:
@@ -228,14 +266,24 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
     cells = {}
     for pend, pol in cfg.cells():
         cells[f"{pend}/{pol}"] = shield_eval(
-            pend, pol, cfg.episodes, cfg.payload_mass, cfg.threshold_n, cfg.seed, workers, progress, cfg.recover
+            pend,
+            pol,
+            cfg.episodes,
+            cfg.payload_mass,
+            cfg.threshold_n,
+            cfg.seed,
+            workers,
+            progress,
+            cfg.recover,
+            cfg.fast_envs,
         )
     out_dir.mkdir(parents=True, exist_ok=True)
     data = {"command": command, "config": asdict(cfg), "cells": cells}
     write_text(out_dir / "shield_eval.json", json.dumps(data, indent=1) + "\n")
     recovery = ", with recovery" if cfg.recover else ", without recovery"
+    where = "PyBullet" if cfg.fast_envs is None else f"the fast env (reduced model), {cfg.fast_envs} envs at a time"
     rows = [
-        f"Generated by `{command}`: payload {cfg.payload_mass[0]:g}-{cfg.payload_mass[1]:g} kg, "
+        f"Generated by `{command}`: {where}, payload {cfg.payload_mass[0]:g}-{cfg.payload_mass[1]:g} kg, "
         f"{cfg.episodes} episodes per cell and arm on seeds {cfg.seed}.., shield buffer {cfg.threshold_n:g} N{recovery}. "
         "Clear of the buffer: the unshielded deliveries whose simulated holding-load reserve never fell below it.",
         "",

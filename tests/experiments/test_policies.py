@@ -56,3 +56,22 @@ def test_a_corrupted_run_directory_is_one_clear_error(tmp_path):
     (run / "model.zip").write_bytes(zipped[: len(zipped) // 2])
     with pytest.raises(UserError, match="not a stable-baselines3 PPO model"):
         make(f"model:{run}")
+
+
+def test_vector_policies_act_per_env_and_refuse_what_needs_a_planner():
+    """The fast vector env's policies: (N, 4) actions in range; the planners and residual
+    agents (a planner per env) and a model of the other pendulum are refused by name."""
+    from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
+    from crane_gym.experiments.policies import vector
+
+    envs = MobileBoomCraneFastVecEnv(num_envs=3)
+    obs, _ = envs.reset(seed=0)
+    for spec in ("random", "aggressive", "model:results/models/ppo/seed0"):
+        action = np.asarray(vector(spec, envs)(obs))
+        assert action.shape == (3, 4) and np.all(np.abs(action) <= 1.0), spec
+    with pytest.raises(UserError, match="--policy: the vector env plays random, aggressive or model:PATH"):
+        vector("zv", envs)
+    with pytest.raises(UserError, match="residual agent"):
+        vector("model:results/models/ppo_residual/seed0", envs)
+    with pytest.raises(UserError, match="trained on the double pendulum"):
+        vector("model:results/models/ppo_double/seed0", envs)

@@ -4,7 +4,7 @@ import gymnasium
 import numpy as np
 import pytest
 
-import crane_gym  # noqa: F401
+import crane_gym
 from crane_gym.experiments.rollout import (
     OUTCOMES,
     Episode,
@@ -132,3 +132,30 @@ def test_a_dead_worker_leaves_no_results_file(tmp_path, monkeypatch):
     with pytest.raises(WorkerDied):
         shield.evaluate_all(cfg, tmp_path, "test", workers=2, progress=False)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("shielded", [False, True])
+def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
+    """An episode of the vector loop depends on its seed alone: 5 seeds played 2 envs at a
+    time (envs reset with the next seed as they end) give the records of 5 at once and of
+    one at a time, random actions seeded per episode, with and without the shield."""
+    from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
+    from crane_gym.experiments.policies import vector
+    from crane_gym.experiments.rollout import play_vector
+    from crane_gym.wrappers.shield import VectorStabilityShield
+
+    def records(num_envs):
+        envs = MobileBoomCraneFastVecEnv(
+            num_envs=num_envs, max_episode_steps=30, autoreset=False, payload_mass_range=(1.5, 2.5)
+        )
+        if shielded:
+            envs = VectorStabilityShield(envs)
+        return [e.as_dict() for e in play_vector(envs, vector("random", envs), range(7, 12), progress=False)]
+
+    two = records(2)
+    assert [r["seed"] for r in two] == list(range(7, 12))
+    assert two == records(5) == records(1)
+    assert all(r["outcome"] in ("bucking", "time_limit") and 0 < r["steps"] <= 30 for r in two)
+    assert any(r["interventions"] for r in two) == shielded
+    with pytest.raises(crane_gym.UserError, match="num_envs"):
+        play_vector(MobileBoomCraneFastVecEnv(num_envs=3, autoreset=False), lambda o: np.zeros((3, 4)), [0, 1])

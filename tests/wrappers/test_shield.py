@@ -250,6 +250,11 @@ def test_shield_eval_cli(capsys):
     assert result["shielded"]["recover"]  # the default
     assert main([*argv, "--no-recover", "--episodes", "1"]) == 0
     assert not json.loads(capsys.readouterr().out)["shielded"]["recover"]
+    assert main([*argv, "--fast-envs", "0"]) == 2
+    assert main(["shield-eval", "--policy", "zv", "--fast-envs", "2"]) == 2  # a planner per env: PyBullet only
+    assert main([*argv, "--fast-envs", "2"]) == 0  # the fast env: the same report
+    fast = json.loads(capsys.readouterr().out)
+    assert list(fast) == list(result) and [r["seed"] for r in fast["shielded"]["records"]] == [0, 1]
 
 
 def test_configs_are_validated(tmp_path):
@@ -268,6 +273,10 @@ def test_configs_are_validated(tmp_path):
     assert load_config(EvalConfig, "configs/shield/eval_recover.yaml").recover and evaluation.recover
     bad.write_text("recover: 1\n")
     with pytest.raises(ConfigError, match="recover"):
+        load_config(EvalConfig, bad)
+    assert evaluation.fast_envs is None and load_config(EvalConfig, "configs/shield/stress_fast.yaml").fast_envs
+    bad.write_text("fast_envs: 0\n")
+    with pytest.raises(ConfigError, match="fast_envs"):
         load_config(EvalConfig, bad)
     for text, field in (
         ("thresholds_n: [30, 10]", "thresholds_n"),
