@@ -2,7 +2,10 @@
 input-shaped (ZV), with a swing-damping settle phase at the target.
 
 The base motion of the crane is kinematic (doc s. 5, [5.1]), so a manoeuvre planned at
-rest from the first observation is executed exactly; only the payload swings. The plan:
+rest from the first observation is executed exactly; only the payload swings. Where
+something else changes the actions (the stability shield), the baseline notices the
+departure from the plan's rates, brakes to rest and plans again (``replan``, on by
+default; the residual agents' baseline runs open loop, as they were trained). The plan:
 
 1. *Turn* (when the target is off the cart's axis): at rest, steer to the limit; drive
    the arc about the turning centre C = (-l_c/2, +-l_c/tan(gamma_max)) until the target
@@ -70,6 +73,9 @@ class BaselineGains:
     k_p: float = 1.0  #: tip position gain [1/s^2]
     k_v: float = 2.0  #: tip velocity gain [1/s]
     final_reserve_n: float = 60.0  #: preferred least holding-load reserve of the final pose [N]
+    #: largest departure of the observed rates (speed, steering, slew and luff rates, each
+    #: over its limit) from the plan's before the baseline brakes to rest and plans anew
+    replan_tolerance: float = 0.05
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -141,7 +147,14 @@ class PointAndDrive:
     """The planned manoeuvre and the settle phase (module docstring); ``shaped``
     selects input shaping by ``shaping`` (a key of ``SHAPERS``). Call :meth:`reset` at
     each episode start (the plan is made on the first call after it), then call it with
-    observations."""
+    observations.
+
+    With ``replan``, the plan is followed in closed loop: where the observed rates
+    depart from the plan's (integrated from its accelerations) by more than
+    ``gains.replan_tolerance`` of their limits (actions that something else changed,
+    the stability shield's), the baseline brakes base, slew and luff to rest (at
+    ``accel_scale`` of the limits) and plans again from there. Left alone, the plan
+    runs exactly (the base motion is kinematic), so this never triggers."""
 
     def __init__(
         self,
@@ -150,6 +163,7 @@ class PointAndDrive:
         gains: BaselineGains | None = None,
         shaping: str = "zv",
         plan_crane: CraneParams | None = None,
+        replan: bool = True,
     ) -> None:
         base = env.unwrapped
         self.lim, self.dt = base.limits, base.dt
@@ -162,22 +176,54 @@ class PointAndDrive:
         self.shaping = shaping
         self.gains = gains or BaselineGains()
         self.model = StabilityModel(self.p)
+        self.replan = bool(replan)
+        lim = self.lim
+        #: per action entry: the rate it drives, in the observation, and its limit
+        self._rate_names = ("speed", "steering", "slew_rate", "luff_rate")
+        self._rate_limits = np.array([lim.speed_max, lim.steer_max, lim.slew_rate_max, lim.luff_rate_max])
+        self._accel_limits = np.array([lim.accel, lim.steer_rate, lim.slew_accel, lim.luff_accel])
         self.reset()
 
     def reset(self) -> None:
         self.plan: np.ndarray | None = None
         self.k = 0
         self.settling = False  #: whether the last action came from the settle phase
+        self.braking = False  #: whether it is braking to rest to plan again (``replan``)
+        self.replans = 0  #: plans made after the first this episode
+        self._expected = np.zeros(4)  #: the plan's rates now, over their limits
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         o = {name: float(obs[k]) for name, k in self.i.items()}
+        rates = np.array([o[name] for name in self._rate_names])
+        if self.replan and self.plan is not None and not self.settling:
+            if not self.braking and np.abs(rates - self._expected).max() > self.gains.replan_tolerance:
+                self.braking = True
+            if self.braking:
+                if np.abs(rates[[0, 2, 3]]).max() > 1e-3:
+                    return self._brake(rates)
+                self.braking, self.plan, self.k = False, None, 0
+                self.replans += 1
         if self.plan is None:
             self.plan = self._plan(o)
+            self._expected = rates.copy()
         if self.k < len(self.plan):
             self.k += 1
-            return self.plan[self.k - 1].astype(np.float32)
+            action = self.plan[self.k - 1]
+            self._expected = np.clip(
+                self._expected + action * self._accel_limits * self.dt / self._rate_limits, -1.0, 1.0
+            )
+            return action.astype(np.float32)
         self.settling = True
         return self._settle(o)
+
+    def _brake(self, rates: np.ndarray) -> np.ndarray:
+        """Base, slew and luff toward rest at ``accel_scale`` of the limits, each stopping
+        within a step where it can; the steering held."""
+        stopping = rates * self._rate_limits / (self._accel_limits * self.dt)
+        f = self.gains.accel_scale
+        action = -np.clip(stopping, -f, f)
+        action[1] = 0.0
+        return action.astype(np.float32)
 
     # ----------------------------------------------------------------- planning
     def _omegas(self, o: dict[str, float]) -> list[float]:
@@ -304,25 +350,35 @@ class ZeroVibration(PointAndDrive):
     ZVD-shaped, a full period per mode instead of half)."""
 
     def __init__(
-        self, env, gains: BaselineGains | None = None, shaping: str = "zv", plan_crane: CraneParams | None = None
+        self,
+        env,
+        gains: BaselineGains | None = None,
+        shaping: str = "zv",
+        plan_crane: CraneParams | None = None,
+        replan: bool = True,
     ) -> None:
-        super().__init__(env, shaped=True, gains=gains, shaping=shaping, plan_crane=plan_crane)
+        super().__init__(env, shaped=True, gains=gains, shaping=shaping, plan_crane=plan_crane, replan=replan)
 
 
 def make_baseline(
-    name: str, env, gains: BaselineGains | None = None, plan_crane: CraneParams | None = None
+    name: str,
+    env,
+    gains: BaselineGains | None = None,
+    plan_crane: CraneParams | None = None,
+    replan: bool = True,
 ) -> PointAndDrive:
     """``bang-coast-bang``, ``zv``, ``zv-half`` (ZV at half the acceleration and speed
     limits: slow enough for the stability shield's backup, see the module docstring) or
     ``zvd`` (ZVD at the full limits: robust to a cable length other than the model's),
-    planned for ``plan_crane`` (None: the env's crane)."""
+    planned for ``plan_crane`` (None: the env's crane); ``replan``: closed loop on the
+    plan (:class:`PointAndDrive`)."""
     if name == "bang-coast-bang":
-        return PointAndDrive(env, gains=gains, plan_crane=plan_crane)
+        return PointAndDrive(env, gains=gains, plan_crane=plan_crane, replan=replan)
     if name == "zv":
-        return ZeroVibration(env, gains=gains, plan_crane=plan_crane)
+        return ZeroVibration(env, gains=gains, plan_crane=plan_crane, replan=replan)
     if name == "zv-half":
         half = dataclasses.replace(gains or BaselineGains(), accel_scale=0.5)
-        return ZeroVibration(env, gains=half, plan_crane=plan_crane)
+        return ZeroVibration(env, gains=half, plan_crane=plan_crane, replan=replan)
     if name == "zvd":
-        return ZeroVibration(env, gains=gains, shaping="zvd", plan_crane=plan_crane)
+        return ZeroVibration(env, gains=gains, shaping="zvd", plan_crane=plan_crane, replan=replan)
     raise UserError(f"policy: expected one of {', '.join(BASELINES)}, got {name!r}")

@@ -40,7 +40,7 @@ class ResidualOnBaseline(gym.Wrapper):
         unknown = [a for a in actions if a not in ACTIONS]
         if unknown or not actions or len(set(actions)) != len(actions):
             raise UserError(f"residual_actions: expected distinct names of {', '.join(ACTIONS)}, got {list(actions)}")
-        self.baseline: PointAndDrive = make_baseline(baseline, env)
+        self.baseline: PointAndDrive = make_baseline(baseline, env, replan=False)  # as trained: open loop
         self.scale = float(scale)
         if phase not in PHASES:
             raise UserError(f"residual_phase: expected one of {', '.join(PHASES)}, got {phase!r}")

@@ -148,3 +148,32 @@ def test_baseline_errors_name_the_field():
         BaselineGains(k_p=float("nan"))
     with pytest.raises(ConfigError, match="gains"):
         BaselineGains(accel_scale=1.5)
+
+
+def _delivers(policy, env, seed, hold=range(0)):
+    """Whether ``policy`` delivers from ``env.reset(seed)``, its action replaced by the
+    zero action (accelerations off: the rates held) at the steps in ``hold``, as a
+    shield that overrides it would; the tip's distance from the target when it ends."""
+    obs, _ = env.reset(seed=seed)
+    policy.reset()
+    for k in range(720):
+        action = policy(obs)
+        obs, _, terminated, truncated, info = env.step(np.zeros(4, np.float32) if k in hold else action)
+        if terminated or truncated:
+            break
+    return info.get("termination_reason") == "delivered", _tip_to_target(env)
+
+
+def test_an_overridden_plan_is_braked_and_planned_again():
+    """Left alone, the plan never departs from its rates (no replan); with its drive
+    overridden mid-plan (the rates held for 1 s) the open-loop plan ends off the target,
+    and the closed-loop one brakes, plans again from rest, and delivers."""
+    env = gymnasium.make("MobileBoomCrane-v0", payload_mass_range=(0.5, 1.0))
+    closed, open_loop = make_baseline("zv", env), make_baseline("zv", env, replan=False)
+    for seed in (2, 5):
+        assert _delivers(closed, env, seed) == _delivers(open_loop, env, seed) and closed.replans == 0
+        hold = range(10, 34)
+        delivered, off = _delivers(open_loop, env, seed, hold)
+        assert not delivered and off > 0.5
+        assert _delivers(closed, env, seed, hold)[0] and closed.replans >= 1
+    env.close()
