@@ -75,7 +75,7 @@ class BaselineGains:
     final_reserve_n: float = 60.0  #: preferred least holding-load reserve of the final pose [N]
     #: largest departure of the observed rates (speed, steering, slew and luff rates, each
     #: over its limit) from the plan's before the baseline brakes to rest and plans anew
-    replan_tolerance: float = 0.05
+    replan_tolerance: float = 0.15
 
     def __post_init__(self) -> None:
         for f in fields(self):
