@@ -3,7 +3,7 @@
 * :func:`play` runs one episode of a policy in an env and returns an :class:`Episode`;
   ``shield-eval``, ``shield-calibrate``, ``agents.evaluate``, ``record`` and the GIFs of
   a grid all play through it; :func:`play_vector` is the same for a vector env (the fast
-  env), one episode per seed (``shield-stress``).
+  env), one episode per seed (``shield-eval --fast-envs``).
 * :func:`run_parallel` maps a module-level function over jobs in a process pool with a
   progress bar, in order (the same job gives the same result whatever the pool size);
   the episode drivers and the validation sweep run on it.
