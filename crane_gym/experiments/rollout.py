@@ -153,7 +153,7 @@ def play_vector(
     steps, interventions, infeasible, run, longest = (np.zeros(n, dtype=int) for _ in range(5))
     ret = np.zeros(n)
     lowest = np.asarray(info["margin_deg"], dtype=float).copy()
-    least = far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0)
+    least = _least_reserves(info)
     mass = np.asarray(info["payload_mass"], dtype=float).copy()
     done: dict[int, Episode] = {}
     with tqdm(total=len(seeds), desc=desc, unit="episode", disable=not progress, leave=False) as bar:
@@ -162,7 +162,7 @@ def play_vector(
             steps += 1
             ret += np.asarray(reward, dtype=float)
             lowest = np.minimum(lowest, info["margin_deg"])
-            least = np.minimum(least, far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0))
+            least = np.minimum(least, _least_reserves(info))
             if "shield" in info:
                 flag = np.asarray(info["shield"]["infeasible"], dtype=bool)
                 interventions += np.asarray(info["shield"]["intervened"], dtype=bool)
@@ -196,11 +196,16 @@ def play_vector(
             if hasattr(policy, "reset"):
                 policy.reset(ended, fresh)
             lowest[ended] = np.asarray(info["margin_deg"], dtype=float)[ended]
-            least[ended] = far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0)[ended]
+            least[ended] = _least_reserves(info)[ended]
             mass[ended] = np.asarray(info["payload_mass"], dtype=float)[ended]
             for x in (steps, interventions, infeasible, run, longest, ret):
                 x[ended] = 0
     return [done[s] for s in seeds]
+
+
+def _least_reserves(info: dict[str, Any]) -> np.ndarray:
+    """(N,) the least holding-load reserve [N] of a vector env's ``info["wheel_forces"]`` (N, 4)."""
+    return far_wheel_reserves(np.asarray(info["wheel_forces"], dtype=float).T).min(axis=0)
 
 
 def _reserve(info: dict[str, Any]) -> float | None:

@@ -869,11 +869,12 @@ class SafetyFilter:
         # sustained, is now predicted safest (within FALLBACK_TIE_N: the smallest step from
         # the last action), approached from the last action by steps of BACKUP_JERK allowed
         safest = np.stack([reserve[:, first_brake + k, k] for k in range(len(brakes))], axis=1)
-        jump = np.stack([np.abs(b - hold).max(axis=1) for b in brakes], axis=1)
+        braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
+        jump = np.abs(braking - hold[:, None]).max(axis=2)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         plan = np.where(replay, np.argmin(np.where(tied, jump, np.inf), axis=1), np.maximum(plan, 0))
         ramp = (BACKUP_JERK * allowed)[:, None]
-        ramped = hold + np.clip(np.stack(brakes, axis=1)[idx, plan] - hold, -ramp, ramp)
+        ramped = hold + np.clip(braking[idx, plan] - hold, -ramp, ramp)
         executed = np.where(replay[:, None], ramped, executed)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
         sustained = first_brake + plan
