@@ -159,7 +159,7 @@ class EvalConfig:
     """``configs/shield/*.yaml`` for ``shield-eval-all``: every policy x pendulum cell,
     and per pendulum the ``models`` trained on it (``model:RUN_DIR`` specs)."""
 
-    policies: tuple[str, ...] = SCRIPTED
+    policies: tuple[str, ...] = SCRIPTED  #: [] with ``models``: the models only
     pendulums: tuple[str, ...] = PENDULUMS
     models: dict[str, tuple[str, ...]] | None = None
     episodes: int = 250  #: per cell and arm
@@ -175,7 +175,9 @@ class EvalConfig:
             raise ConfigError("recover", f"expected true or false, got {self.recover!r}")
         if self.fast_envs is not None:
             as_int(self.fast_envs, "fast_envs")
-        object.__setattr__(self, "policies", _names(self.policies, "policies", None))
+        models_only = isinstance(self.policies, (list, tuple)) and not self.policies and self.models
+        policies = () if models_only else _names(self.policies, "policies", None)
+        object.__setattr__(self, "policies", policies)
         object.__setattr__(self, "pendulums", _names(self.pendulums, "pendulums", PENDULUMS))
         if self.models is not None:
             if not isinstance(self.models, dict):

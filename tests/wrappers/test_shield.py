@@ -274,6 +274,12 @@ def test_configs_are_validated(tmp_path):
     bad.write_text("recover: 1\n")
     with pytest.raises(ConfigError, match="recover"):
         load_config(EvalConfig, bad)
+    models_only = load_config(EvalConfig, "configs/shield/eval_double_long.yaml")  # policies: [], models only
+    assert models_only.cells() == [("double", "model:results/models/ppo_double_long/seed0")]
+    for text in ("policies: []", "policies: []\nmodels: {}"):  # no cell to run
+        bad.write_text(text + "\n")
+        with pytest.raises(ConfigError, match="policies"):
+            load_config(EvalConfig, bad)
     assert evaluation.fast_envs is None and load_config(EvalConfig, "configs/shield/stress_fast.yaml").fast_envs
     bad.write_text("fast_envs: 0\n")
     with pytest.raises(ConfigError, match="fast_envs"):
