@@ -6,7 +6,7 @@ policies: []
 pendulums: [double]
 models:
   double: [model:results/models/ppo_double_long/seed0]
-episodes: 100           # per arm: the first half of eval.yaml's 200 (about 15 minutes on 1 core)
+episodes: 100           # per arm: the first half of eval.yaml's 200 (9 minutes on 2 cores)
 payload_mass: [1.5, 2.5]  # kg, as eval.yaml
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0
