@@ -27,6 +27,10 @@ class RewardWeights:
     swing: float = 0.1  #: per control step, times the squared swing angles [rad^2]
     effort: float = 0.001  #: per control step, times |action|^2 (normalized actions)
     bucking: float = 10.0  #: once, when the cart bucks
+    #: per control step, times the payload's horizontal distance to the target [m], a
+    #: penalty (0: off). Not potential-based: it makes waiting far from the target cost
+    #: more than waiting near it, where ``progress`` pays for the approach whenever it comes.
+    distance: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -143,6 +147,7 @@ class DeliveryTask:
             "swing": -w.swing * step.swing_sq,
             "effort": -w.effort * effort,
             "bucking": _where(step.bucked, -w.bucking, 0.0),
+            "distance": -w.distance * distance,
         }
         self._distance = _where(active, distance, self._distance)
         return terms, delivered

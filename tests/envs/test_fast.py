@@ -125,6 +125,27 @@ def test_reward_terms_sum_to_the_reward_and_reset_options_apply():
         np.testing.assert_array_equal(info["cost"], np.maximum(info["cost_bucking"], info["cost_low_margin"]))
 
 
+def test_the_distance_penalty_is_the_weight_times_the_distance_and_off_by_default():
+    """``reward_weights.distance``: -w x the distance reported in info; at its default 0
+    the rewards are those of an env without the term, bit for bit."""
+    rewards = {}
+    for w in (0.0, 0.05):
+        envs = MobileBoomCraneFastVecEnv(num_envs=3, pendulum="double", reward_weights={"distance": w})
+        envs.reset(seed=5)
+        rng = np.random.default_rng(5)
+        rewards[w] = []
+        for _ in range(20):
+            _, reward, _, _, info = envs.step(rng.uniform(-1, 1, (3, 4)).astype(np.float32))
+            stepped = info["reward_time"] != 0.0  # not an autoreset step (all terms 0 there)
+            np.testing.assert_allclose(info["reward_distance"][stepped], -w * info["distance"][stepped], rtol=1e-12)
+            others = sum(v for k, v in info.items() if k.startswith("reward_") and k != "reward_distance")
+            rewards[w].append(reward - info["reward_distance"])
+            np.testing.assert_allclose(reward, others + info["reward_distance"])
+    np.testing.assert_allclose(rewards[0.05], rewards[0.0])  # the term changes nothing else
+    with pytest.raises(ConfigError, match=r"reward_weights\.distance"):
+        MobileBoomCraneFastVecEnv(num_envs=1, reward_weights={"distance": -1.0})
+
+
 def test_a_delivery_ends_the_episode_delivered():
     """Target under the payload at rest: delivered after the 0.5 s hold."""
     env = gymnasium.make("MobileBoomCraneFast-v0")

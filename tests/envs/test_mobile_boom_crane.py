@@ -97,7 +97,7 @@ def test_reward_terms_sum_to_the_reward_and_cost_parts():
     for _ in range(60):
         _, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
         terms = [v for k, v in info.items() if k.startswith("reward_")]
-        assert len(terms) == 6 and reward == pytest.approx(sum(terms))
+        assert len(terms) == 7 and reward == pytest.approx(sum(terms))
         assert info["cost"] == max(info["cost_bucking"], info["cost_low_margin"])
         assert info["wheel_forces"].shape == (4,)
         if terminated or truncated:

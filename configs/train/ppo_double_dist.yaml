@@ -1,0 +1,39 @@
+# python -m agents.train --config configs/train/ppo_double_dist.yaml --seed 0 --out results/models/ppo_double_dist/seed0
+# results/models/ppo_double_long/seed0 (50M steps) continued 20M more steps with a distance
+# penalty: it parks, unshielded, 0.2-3 m from the target on 18 of 100 heavy starts that
+# zv-half delivers, and waiting there cost only the time penalty (results/models/README.md).
+# Its control, the same steps without the penalty: ppo_double_more.yaml.
+pendulum: double
+fast: true
+shield: false
+residual: none
+payload_mass: [0.5, 2.5]     # kg, the env's default range
+start_reserve_n: 0.0         # the env's default starts
+reward_weights:
+  time: 0.02                 # per step (the env's default is 0.01): deliver sooner
+  swing: 0.3                 # per rad^2 and step (default 0.1): arrive with the swing damped
+  bucking: 50.0              # the env's default is 10
+  distance: 0.01             # per metre from the target and step (default 0): at 2 m, as much as the time penalty
+total_timesteps: 20000000    # on top of init_from's 50M
+init_from: results/models/ppo_double_long/seed0
+seed: 0
+n_envs: 512
+torch_threads: 1
+normalize: true
+eval_freq: 1000000           # on 64 fast envs, deterministic
+eval_episodes: 64
+checkpoint_freq: 0
+ppo:
+  learning_rate: 0.0003
+  n_steps: 64                # per env: 32,768 samples per update
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  target_kl: null
+  log_std_init: -1.0         # std 0.37 of the normalized action
+  net_arch: [128, 128]
