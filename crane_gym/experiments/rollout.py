@@ -53,6 +53,9 @@ class Episode:
     #: lowest holding-load reserve [N] of the simulated wheel loads (``dynamics.model.
     #: far_wheel_reserves``), the start included; None where the env reports no wheel forces
     min_reserve_n: float | None = None
+    #: the payload's horizontal distance to the target when the episode ended [m]
+    #: (``info["distance"]``; a time limit far from it: the policy stopped short)
+    final_distance_m: float | None = None
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -122,6 +125,7 @@ def play(
         longest_infeasible=longest,
         model=model,
         min_reserve_n=least,
+        final_distance_m=float(info["distance"]) if "distance" in info else None,
     )
 
 
@@ -185,6 +189,7 @@ def play_vector(
                     infeasible=int(infeasible[i]),
                     longest_infeasible=int(longest[i]),
                     min_reserve_n=float(least[i]),
+                    final_distance_m=float(info["distance"][i]),
                 )
                 bar.update()
                 if queue:
@@ -268,13 +273,15 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
     delivery times (mean, median), rates, ``time_limits`` (the rest: time limits and
     wheel lifts), mean return, the lowest margin
     (min, 5th percentile, median over the episodes) and the shield's interventions and
-    infeasible steps per step (0 unshielded), and the longest run of infeasible steps in
-    any one episode [s]."""
+    infeasible steps per step (0 unshielded), the longest run of infeasible steps in
+    any one episode [s], and the median distance to the target [m] at which the time-limit
+    episodes ended (None: none, or not recorded)."""
     n = len(episodes)
     times = [e.time_s for e in episodes if e.outcome == "delivered"]
     buckings = sum(e.outcome == "bucking" for e in episodes)
     steps = max(sum(e.steps for e in episodes), 1)
     margins = np.array([e.min_margin_deg for e in episodes])
+    short = [e.final_distance_m for e in episodes if e.outcome == "time_limit" and e.final_distance_m is not None]
     return {
         "episodes": n,
         "successes": len(times),
@@ -295,6 +302,7 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
         "interventions_per_step": sum(e.interventions for e in episodes) / steps,
         "infeasible_per_step": sum(e.infeasible for e in episodes) / steps,
         "longest_infeasible_s": max((e.longest_infeasible * e.time_s / max(e.steps, 1) for e in episodes), default=0.0),
+        "time_limit_distance_m": float(np.median(short)) if short else None,
     }
 
 

@@ -1,5 +1,7 @@
 """The one episode loop, record, runner and summary (crane_gym.experiments.rollout)."""
 
+from dataclasses import replace
+
 import gymnasium
 import numpy as np
 import pytest
@@ -45,6 +47,9 @@ def test_summary_counts_and_rates():
     assert s["success_rate"] == 0.5 and s["bucking_rate"] == 0.25
     assert s["min_margin_deg"]["min"] == -1.0 and s["min_margin_deg"]["median"] == 4.5
     assert s["interventions_per_step"] == pytest.approx(60 / (240 * 2 + 72 + 720))
+    assert s["time_limit_distance_m"] is None  # not recorded
+    far = [replace(e, final_distance_m=d) for e, d in zip(eps, (0.1, 0.1, 2.0, 1.5), strict=True)]
+    assert summarize([*far, replace(far[3], final_distance_m=2.5)])["time_limit_distance_m"] == 2.0
     empty = summarize([])
     assert empty["episodes"] == 0 and empty["mean_time_s"] is None and list(empty) == list(s)
 
@@ -82,7 +87,8 @@ def test_play_counts_steps_and_ends_at_max_steps():
         again = play(env, lambda obs: np.zeros(4, np.float32), seed=4, max_steps=5)
         # the least reserve is that of the wheel loads the env reported, the start included
         reported = [env.reset(seed=4)[1]["wheel_forces"]]
-        reported += [env.step(np.zeros(4, np.float32))[4]["wheel_forces"] for _ in range(5)]
+        infos = [env.step(np.zeros(4, np.float32))[4] for _ in range(5)]
+        reported += [info["wheel_forces"] for info in infos]
     finally:
         env.close()
     assert e == again  # same seed, same episode
@@ -90,6 +96,7 @@ def test_play_counts_steps_and_ends_at_max_steps():
     assert e.seed == 4 and e.interventions == 0 and 0.5 <= e.payload_mass <= 2.5
     reserves = [min(f.sum() - f - np.roll(f, -1)) for f in reported]  # the wheels off each edge
     assert e.min_reserve_n == pytest.approx(min(reserves)) and e.min_reserve_n > 0.0
+    assert e.final_distance_m == pytest.approx(infos[-1]["distance"]) and e.final_distance_m > 0.2  # not delivered
 
 
 def test_kept_deliveries_clear_of_the_buffer():
@@ -157,5 +164,6 @@ def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
     assert two == records(5) == records(1)
     assert all(r["outcome"] in ("bucking", "time_limit") and 0 < r["steps"] <= 30 for r in two)
     assert any(r["interventions"] for r in two) == shielded
+    assert all(r["final_distance_m"] > 0.0 for r in two)
     with pytest.raises(crane_gym.UserError, match="num_envs"):
         play_vector(MobileBoomCraneFastVecEnv(num_envs=3, autoreset=False), lambda o: np.zeros((3, 4)), [0, 1])
