@@ -1,5 +1,5 @@
 # crane-gym shield-eval-all --config configs/shield/eval_double_dist.yaml --out-dir results/shield/double_dist
-# The double agent 20M steps on from ppo_double_long (results/models/README.md): with the
+# The double agent 10M steps on from ppo_double_long (results/models/README.md): with the
 # distance penalty (ppo_double_dist) and its control without (ppo_double_more), on the
 # seeds of eval_double_long.yaml, without and with the shield, to set beside
 # results/shield/double_long/ seed by seed.

@@ -1,5 +1,5 @@
 # python -m agents.train --config configs/train/ppo_double_dist.yaml --seed 0 --out results/models/ppo_double_dist/seed0
-# results/models/ppo_double_long/seed0 (50M steps) continued 20M more steps with a distance
+# results/models/ppo_double_long/seed0 (50M steps) continued 10M more steps with a distance
 # penalty: it parks, unshielded, 0.2-3 m from the target on 18 of 100 heavy starts that
 # zv-half delivers, and waiting there cost only the time penalty (results/models/README.md).
 # Its control, the same steps without the penalty: ppo_double_more.yaml.
@@ -14,7 +14,7 @@ reward_weights:
   swing: 0.3                 # per rad^2 and step (default 0.1): arrive with the swing damped
   bucking: 50.0              # the env's default is 10
   distance: 0.01             # per metre from the target and step (default 0): at 2 m, as much as the time penalty
-total_timesteps: 20000000    # on top of init_from's 50M
+total_timesteps: 10000000    # on top of init_from's 50M
 init_from: results/models/ppo_double_long/seed0
 seed: 0
 n_envs: 512

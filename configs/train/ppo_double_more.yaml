@@ -1,6 +1,6 @@
 # python -m agents.train --config configs/train/ppo_double_more.yaml --seed 0 --out results/models/ppo_double_more/seed0
 # The control of ppo_double_dist.yaml: results/models/ppo_double_long/seed0 (50M steps)
-# continued 20M more steps with the same recipe, unshielded, so that what the distance
+# continued 10M more steps with the same recipe, unshielded, so that what the distance
 # penalty does is not confused with more training (results/models/README.md).
 pendulum: double
 fast: true
@@ -12,7 +12,7 @@ reward_weights:
   time: 0.02                 # per step (the env's default is 0.01): deliver sooner
   swing: 0.3                 # per rad^2 and step (default 0.1): arrive with the swing damped
   bucking: 50.0              # the env's default is 10
-total_timesteps: 20000000    # on top of init_from's 50M
+total_timesteps: 10000000    # on top of init_from's 50M
 init_from: results/models/ppo_double_long/seed0
 seed: 0
 n_envs: 512
