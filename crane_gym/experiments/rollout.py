@@ -8,7 +8,8 @@
   progress bar, in order (the same job gives the same result whatever the pool size);
   the episode drivers and the validation sweep run on it.
 * :func:`summarize` is the one summary of a batch of episodes (the same keys in every
-  JSON); :func:`paired_times` the one comparison of delivery times on shared seeds.
+  JSON); :func:`paired_times` the one comparison of delivery times on shared seeds,
+  :func:`outcome_agreement` of how the episodes ended.
 """
 
 from __future__ import annotations
@@ -312,6 +313,21 @@ def by_seed(e: Episode) -> Hashable:
 
 def by_model_and_seed(e: Episode) -> Hashable:
     return e.model, e.seed
+
+
+def outcome_agreement(
+    first: Sequence[Episode], second: Sequence[Episode], key: Callable[[Episode], Hashable] = by_seed
+) -> dict[str, Any]:
+    """How often two batches of the same episodes (paired by ``key``, default the seed:
+    one policy in two simulators, say) end the same way: ``episodes`` paired, ``same``
+    outcome, its ``rate``, and ``pairs`` counting each "first/second" outcome pair."""
+    ends = {key(e): e.outcome for e in first}
+    pairs = [(ends[key(e)], e.outcome) for e in second if key(e) in ends]
+    same = sum(a == b for a, b in pairs)
+    counts: dict[str, int] = {}
+    for a, b in sorted(pairs):
+        counts[f"{a}/{b}"] = counts.get(f"{a}/{b}", 0) + 1
+    return {"episodes": len(pairs), "same": same, "rate": same / len(pairs) if pairs else None, "pairs": counts}
 
 
 def paired_times(

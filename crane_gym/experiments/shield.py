@@ -19,7 +19,15 @@ import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
 from crane_gym.experiments.policies import SCRIPTED, check_policy
-from crane_gym.experiments.rollout import Episode, paired_times, play, play_vector, run_parallel, summarize
+from crane_gym.experiments.rollout import (
+    Episode,
+    outcome_agreement,
+    paired_times,
+    play,
+    play_vector,
+    run_parallel,
+    summarize,
+)
 from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
@@ -169,6 +177,10 @@ class EvalConfig:
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
     #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
     fast_envs: int | None = None
+    #: None, or other runs' ``shield_eval.json`` (a path or a list: the same cells on the
+    #: same seeds, say in the other simulator; a cell from the first file that has it):
+    #: each cell's outcomes set beside that cell's, seed by seed
+    against: str | tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.recover, bool):
@@ -189,6 +201,32 @@ class EvalConfig:
         object.__setattr__(self, "payload_mass", as_mass_range(self.payload_mass, "payload_mass"))
         as_int(self.seed, "seed", 0)
         object.__setattr__(self, "threshold_n", as_float(self.threshold_n, "threshold_n"))
+        if self.against is not None:
+            object.__setattr__(self, "against", self.against_paths())
+            self.other_cells()
+
+    def other_cells(self) -> dict[str, Any]:
+        """The cells of the ``against`` runs (empty without any; a cell from the first file
+        that has it); a missing or foreign file is a ConfigError naming ``against``."""
+        out: dict[str, Any] = {}
+        for path in self.against_paths():
+            try:
+                cells = json.loads(Path(path).read_text())["cells"]
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise ConfigError(
+                    "against", f"{path} is not a readable shield_eval.json ({type(exc).__name__})"
+                ) from exc
+            if not isinstance(cells, dict):
+                raise ConfigError("against", f"{path} has no cells")
+            out = {**cells, **out}
+        return out
+
+    def against_paths(self) -> tuple[str, ...]:
+        """``against`` as a tuple of paths (empty: none)."""
+        paths = () if self.against is None else (self.against,) if isinstance(self.against, str) else self.against
+        if not isinstance(paths, (list, tuple)) or not all(isinstance(p, str) for p in paths):
+            raise ConfigError("against", f"expected a shield_eval.json's path or a list of them, got {self.against!r}")
+        return tuple(paths)
 
     def cells(self) -> list[tuple[str, str]]:
         """(pendulum, policy) of every cell: the policies, then that pendulum's models."""
@@ -279,6 +317,10 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
             cfg.recover,
             cfg.fast_envs,
         )
+    others = cfg.other_cells()
+    for name, cell in cells.items():
+        if name in others:
+            cell["against"] = {arm: _agreement(others[name], cell, arm) for arm in ("unshielded", "shielded")}
     out_dir.mkdir(parents=True, exist_ok=True)
     data = {"command": command, "config": asdict(cfg), "cells": cells}
     write_text(out_dir / "shield_eval.json", json.dumps(data, indent=1) + "\n")
@@ -312,9 +354,33 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
             f"| {s['successes']} | {rate} | {clear} | {s['interventions_per_step']:.2f} | {s['infeasible_per_step']:.3f} "
             f"| {s['longest_infeasible_s']:.2f} | {s['min_margin_deg']['min']:.1f} | {time} |"
         )
+    if any("against" in cell for cell in cells.values()):
+        rows += [
+            "",
+            f"Against {', '.join(f'`{p}`' for p in cfg.against_paths())}, seed by seed: the episodes that end "
+            "the same way (outcome pairs: that run's / this one's).",
+            "",
+            "| cell | unshielded: same outcome | unshielded: pairs | shielded: same outcome | shielded: pairs |",
+            "|---|---|---|---|---|",
+        ]
+        for name, cell in cells.items():
+            if "against" in cell:
+                parts = []
+                for arm in ("unshielded", "shielded"):
+                    a = cell["against"][arm]
+                    parts.append(f"{a['same']}/{a['episodes']}" if a["episodes"] else "-")
+                    parts.append(", ".join(f"{k}: {v}" for k, v in a["pairs"].items()) or "-")
+                rows.append(f"| {name} | " + " | ".join(parts) + " |")
     write_text(out_dir / "shield_eval.md", "\n".join(rows) + "\n")
     _plot(cells, out_dir / "shield_eval.png", command)
     return [out_dir / "shield_eval.json", out_dir / "shield_eval.md", out_dir / "shield_eval.png"]
+
+
+def _agreement(other: dict[str, Any], cell: dict[str, Any], arm: str) -> dict[str, Any]:
+    """:func:`~crane_gym.experiments.rollout.outcome_agreement` of one arm of a cell with
+    the same arm of another run's cell (from their JSON records)."""
+    first, second = ([Episode.from_dict(r) for r in c.get(arm, {}).get("records", [])] for c in (other, cell))
+    return outcome_agreement(first, second)
 
 
 def _plot(cells: dict[str, Any], path: Path, command: str) -> None:

@@ -54,6 +54,17 @@ def test_summary_counts_and_rates():
     assert empty["episodes"] == 0 and empty["mean_time_s"] is None and list(empty) == list(s)
 
 
+def test_outcome_agreement_pairs_by_key():
+    from crane_gym.experiments.rollout import outcome_agreement
+
+    a = [ep(0, "delivered"), ep(1, "bucking"), ep(2, "time_limit"), ep(3, "delivered")]
+    b = [ep(0, "delivered"), ep(1, "time_limit"), ep(2, "time_limit"), ep(9, "bucking")]
+    got = outcome_agreement(a, b)
+    assert (got["episodes"], got["same"], got["rate"]) == (3, 2, 2 / 3)
+    assert got["pairs"] == {"bucking/time_limit": 1, "delivered/delivered": 1, "time_limit/time_limit": 1}
+    assert outcome_agreement(a, [])["rate"] is None
+
+
 def test_paired_times_match_by_key():
     off = [ep(0, "delivered", 10.0), ep(1, "delivered", 12.0), ep(2, "bucking"), ep(0, "delivered", 20.0, model=1)]
     on = [ep(0, "delivered", 11.0), ep(1, "time_limit"), ep(2, "delivered", 9.0), ep(0, "delivered", 23.0, model=1)]

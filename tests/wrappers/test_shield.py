@@ -257,6 +257,36 @@ def test_shield_eval_cli(capsys):
     assert list(fast) == list(result) and [r["seed"] for r in fast["shielded"]["records"]] == [0, 1]
 
 
+def test_shield_eval_all_sets_a_run_beside_another_seed_by_seed(tmp_path, monkeypatch):
+    """``against``: each cell's episodes beside the same cell's in other runs (here a run
+    and a copy of it with one outcome changed, listed first: it wins), per arm the
+    episodes that end the same way and the outcome pairs. The episodes are canned (the
+    loop and simulators are tested elsewhere)."""
+    from crane_gym.experiments import shield
+    from crane_gym.experiments.rollout import Episode
+
+    def canned(pendulum, policy, seeds, payload_mass, threshold, *rest):
+        ends = ("bucking", "time_limit") if threshold is None else ("time_limit", "delivered")
+        return [Episode(s, end, 240, 10.0, 0.0, 5.0, 2.0) for s, end in zip(seeds, ends, strict=True)]
+
+    monkeypatch.setattr(shield, "fast_arm", canned)
+    common = {"policies": ("random",), "pendulums": ("single",), "episodes": 2, "seed": 7, "fast_envs": 2}
+    shield.evaluate_all(shield.EvalConfig(**common), tmp_path / "first", "test", progress=False)
+    first = json.loads((tmp_path / "first" / "shield_eval.json").read_text())
+    first["cells"]["single/random"]["unshielded"]["records"][0]["outcome"] = "delivered"  # seed 7, elsewhere
+    (tmp_path / "changed.json").write_text(json.dumps(first))
+    paths = [str(tmp_path / "changed.json"), str(tmp_path / "first" / "shield_eval.json")]
+    shield.evaluate_all(shield.EvalConfig(**common, against=paths), tmp_path / "second", "test", progress=False)
+    cell = json.loads((tmp_path / "second" / "shield_eval.json").read_text())["cells"]["single/random"]
+    unshielded, shielded = cell["against"]["unshielded"], cell["against"]["shielded"]
+    assert (unshielded["episodes"], unshielded["same"], shielded["same"]) == (2, 1, 2)
+    assert unshielded["pairs"] == {"delivered/bucking": 1, "time_limit/time_limit": 1}
+    table = (tmp_path / "second" / "shield_eval.md").read_text()
+    assert (
+        "seed by seed" in table and "| single/random | 1/2 | delivered/bucking: 1, time_limit/time_limit: 1 |" in table
+    )
+
+
 def test_configs_are_validated(tmp_path):
     from crane_gym.configio import ConfigError
     from crane_gym.configio import load as load_config
@@ -284,6 +314,13 @@ def test_configs_are_validated(tmp_path):
     bad.write_text("fast_envs: 0\n")
     with pytest.raises(ConfigError, match="fast_envs"):
         load_config(EvalConfig, bad)
+    against = load_config(EvalConfig, "configs/shield/eval_agents_fast.yaml")
+    assert against.fast_envs and set(dict(against.cells())) == {"single", "double"}
+    assert {f"{p}/{m}" for p, m in against.cells()} <= set(against.other_cells())  # each cell has its PyBullet twin
+    for text in ("against: nowhere.json", "against: configs/shield/eval.yaml", "against: 3"):
+        bad.write_text(text + "\n")
+        with pytest.raises(ConfigError, match="against"):
+            load_config(EvalConfig, bad)
     for text, field in (
         ("thresholds_n: [30, 10]", "thresholds_n"),
         ("policies: [greedy]", "policies[0]"),
