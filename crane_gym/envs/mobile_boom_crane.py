@@ -81,8 +81,8 @@ class MobileBoomCraneEnv(gym.Env):
     :class:`~crane_gym.tasks.RewardWeights`): ``progress`` (potential-based: metres the
     payload got closer to the target), ``success`` (+10 on delivery), ``time`` (-0.01 per
     step), ``swing`` (-0.1 x squared swing angles), ``effort`` (-0.001 x |action|^2),
-    ``bucking`` (-10 when the cart bucks), ``distance`` (-0 x metres from the target: off
-    unless weighted, not potential-based).
+    ``bucking`` (-10 when the cart bucks), ``distance`` (-weight x metres from the
+    target per step; weight 0, off, by default; not potential-based).
 
     ## Starting state
     Crane at rest on its tyre springs, payload hanging still. Payload mass uniform in
