@@ -1,6 +1,6 @@
 # python -m agents.train --config configs/train/ppo_double_dist.yaml --seed 0 --out results/models/ppo_double_dist/seed0
 # results/models/ppo_double_long/seed0 (50M steps) continued 10M more steps with a distance
-# penalty: it parks, unshielded, 0.2-3 m from the target on 18 of 100 heavy starts that
+# penalty: it parks, unshielded, 0.3-3.1 m from the target on 18 of 100 heavy starts that
 # zv-half delivers, and waiting there cost only the time penalty (results/models/README.md).
 # Its control, the same steps without the penalty: ppo_double_more.yaml.
 pendulum: double
