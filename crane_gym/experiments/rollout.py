@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -324,9 +325,7 @@ def outcome_agreement(
     ends = {key(e): e.outcome for e in first}
     pairs = [(ends[key(e)], e.outcome) for e in second if key(e) in ends]
     same = sum(a == b for a, b in pairs)
-    counts: dict[str, int] = {}
-    for a, b in sorted(pairs):
-        counts[f"{a}/{b}"] = counts.get(f"{a}/{b}", 0) + 1
+    counts = dict(sorted(Counter(f"{a}/{b}" for a, b in pairs).items()))
     return {"episodes": len(pairs), "same": same, "rate": same / len(pairs) if pairs else None, "pairs": counts}
 
 
