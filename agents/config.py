@@ -93,6 +93,9 @@ class TrainConfig:
     #: a run directory whose policy weights and normalization statistics this run starts
     #: from (fine-tuning; "" trains from scratch): its pendulum and net_arch must match
     init_from: str = ""
+    #: with ``init_from``: set the loaded policy's log standard deviation (every action)
+    #: to this, re-opening the exploration its training narrowed (None: keep the loaded one)
+    init_log_std: float | None = None
     ppo: PPOConfig = field(default_factory=PPOConfig)
 
     def __post_init__(self) -> None:
@@ -142,6 +145,10 @@ class TrainConfig:
             raise ConfigError("ppo", f"expected a mapping, got {self.ppo!r}")
         if not isinstance(self.init_from, str):
             raise ConfigError("init_from", f'expected a run directory or "", got {self.init_from!r}')
+        if self.init_log_std is not None:
+            if not self.init_from:
+                raise ConfigError("init_log_std", "sets the log std of a loaded policy: needs init_from")
+            object.__setattr__(self, "init_log_std", as_float(self.init_log_std, "init_log_std"))
 
     def check_init_from(self) -> Path | None:
         """The run directory ``init_from`` names (None: from scratch), checked: it holds a

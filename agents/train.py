@@ -168,6 +168,9 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     )
     if init is not None:  # fine-tuning: this config's PPO, starting from init_from's weights
         model.policy.load_state_dict(PPO.load(init / "model.zip", device="cpu").policy.state_dict())
+        if cfg.init_log_std is not None:
+            with torch.no_grad():
+                model.policy.log_std.fill_(cfg.init_log_std)
     callbacks = [SafetyStats(run_dir / "episodes.csv", append=resume)]
     if cfg.store_executed:
         callbacks.append(StoreExecutedActions())

@@ -43,6 +43,8 @@ def test_committed_train_configs_load(path):
         ({"fast": True, "residual": "zv"}, "residual"),
         ({"torch_threads": 0}, "torch_threads"),
         ({"init_from": 5}, "init_from"),
+        ({"init_log_std": -1.5}, "init_log_std"),
+        ({"init_from": "results/models/ppo/seed0", "init_log_std": "wide"}, "init_log_std"),
         ({"store_executed": True}, "store_executed"),
         ({"shield": True, "store_executed": "yes"}, "store_executed"),
         ({"shield": True, "shield_recover": "on"}, "shield_recover"),
@@ -404,6 +406,13 @@ def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):
     a, b, c = (PPO.load(tmp_path / run / "model.zip", device="cpu").policy.state_dict() for run in "abc")
     assert max(float(torch.max(torch.abs(a[k] - b[k]))) for k in a) < 1e-4
     assert max(float(torch.max(torch.abs(a[k] - c[k]))) for k in a) > 1e-2
+    # init_log_std: the same start with the exploration reset, the other weights kept
+    wide = cfg.replace(init_from=str(tmp_path / "a"), init_log_std=-0.25, seed=1, ppo=slow)
+    train.train(wide, tmp_path / "e", "t", False)
+    e = PPO.load(tmp_path / "e" / "model.zip", device="cpu").policy.state_dict()
+    assert torch.allclose(e["log_std"], torch.full_like(e["log_std"], -0.25), atol=1e-4)
+    assert not torch.allclose(a["log_std"], e["log_std"], atol=1e-2)
+    assert max(float(torch.max(torch.abs(a[k] - e[k]))) for k in a if k != "log_std") < 1e-4
     venv = train.make_venv(cfg, 1, 0)
     counts = [VecNormalize.load(str(tmp_path / run / "vecnormalize.pkl"), venv).obs_rms.count for run in "ab"]
     assert counts[1] == pytest.approx(2 * counts[0], abs=1e-3)  # b saw as many observations as a, on top of a's
