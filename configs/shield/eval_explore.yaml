@@ -1,0 +1,14 @@
+# crane-gym shield-eval-all --config configs/shield/eval_explore.yaml --out-dir results/shield/explore
+# The agents fine-tuned with their exploration re-opened (results/models/README.md):
+# ppo_explore (from ppo/seed0) and ppo_double_explore (from ppo_double_long/seed0, its
+# control ppo_double_more), without and with the shield, on the heavy seeds of eval.yaml
+# and double_long/, to set beside those tables seed by seed.
+policies: []
+pendulums: [single, double]
+models:
+  single: [model:results/models/ppo_explore/seed0]
+  double: [model:results/models/ppo_double_explore/seed0]
+episodes: 100           # per cell and arm, as eval_double_long.yaml
+payload_mass: [1.5, 2.5]  # kg, as eval.yaml
+seed: 100000            # eval.yaml's seeds
+threshold_n: 20.0
