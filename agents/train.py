@@ -138,7 +138,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     venv = make_venv(cfg, cfg.n_envs, cfg.seed, run_dir / "monitor")
     if (resume or init is not None) and cfg.normalize:  # go on from the saved statistics, updating them
         venv = VecNormalize.load(str((init or run_dir) / "vecnormalize.pkl"), venv)
-        venv.training = True
+        venv.training, venv.gamma = True, cfg.ppo.gamma  # this run's discount scales its rewards
     elif cfg.normalize:
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=cfg.ppo.gamma)
     ppo = cfg.ppo
