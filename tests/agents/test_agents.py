@@ -407,9 +407,11 @@ def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):
     assert max(float(torch.max(torch.abs(a[k] - b[k]))) for k in a) < 1e-4
     assert max(float(torch.max(torch.abs(a[k] - c[k]))) for k in a) > 1e-2
     # init_log_std: the same start with the exploration reset, the other weights kept
-    wide = cfg.replace(init_from=str(tmp_path / "a"), init_log_std=-0.25, seed=1, ppo=slow)
+    # (and a discount of its own, which its reward normalization takes)
+    wide = cfg.replace(init_from=str(tmp_path / "a"), init_log_std=-0.25, seed=1, ppo={**slow, "gamma": 0.97})
     train.train(wide, tmp_path / "e", "t", False)
     e = PPO.load(tmp_path / "e" / "model.zip", device="cpu").policy.state_dict()
+    assert VecNormalize.load(str(tmp_path / "e" / "vecnormalize.pkl"), train.make_venv(cfg, 1, 0)).gamma == 0.97
     assert torch.allclose(e["log_std"], torch.full_like(e["log_std"], -0.25), atol=1e-4)
     assert not torch.allclose(a["log_std"], e["log_std"], atol=1e-2)
     assert max(float(torch.max(torch.abs(a[k] - e[k]))) for k in a if k != "log_std") < 1e-4
