@@ -12,7 +12,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from crane_gym.dynamics import ReducedCrane
+from crane_gym.dynamics import ReducedCrane, far_wheel_reserves
 from crane_gym.envs.common import (
     OBS_BOUND,
     PHYSICS_DT,
@@ -203,6 +203,7 @@ class MobileBoomCraneFastVecEnv(VectorEnv):
             margin=r.loads.margin,
             bucked=out.bucked,
             wheel_lift=out.wheel_lift,
+            reserve=far_wheel_reserves(r.loads.wheel_forces).min(axis=0),
         )
         terms, delivered = self.task.evaluate(step, clipped, active=~resetting)
         cost = self.task.cost(step)

@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from crane_gym.dynamics import far_wheel_reserves
 from crane_gym.envs.common import (
     OBS_BOUND,
     PHYSICS_DT,
@@ -82,7 +83,9 @@ class MobileBoomCraneEnv(gym.Env):
     payload got closer to the target), ``success`` (+10 on delivery), ``time`` (-0.01 per
     step), ``swing`` (-0.1 x squared swing angles), ``effort`` (-0.001 x |action|^2),
     ``bucking`` (-10 when the cart bucks), ``distance`` (-weight x metres from the
-    target per step; weight 0, off, by default; not potential-based).
+    target per step; weight 0, off, by default; not potential-based), ``reserve``
+    (-weight x newtons by which the least support-edge holding-load reserve of the wheel
+    loads is below ``reserve_level_n``, 20 N, per step; weight 0, off, by default).
 
     ## Starting state
     Crane at rest on its tyre springs, payload hanging still. Payload mass uniform in
@@ -221,6 +224,7 @@ class MobileBoomCraneEnv(gym.Env):
             margin=margin,
             bucked=report.bucked,
             wheel_lift=report.wheel_lifted,
+            reserve=float(far_wheel_reserves(np.asarray(state.wheel_forces, dtype=float)[:, None]).min()),
         )
         terms, delivered = self.task.evaluate(step, clipped)
         terms = {k: float(v) for k, v in terms.items()}  # plain floats already, but for the effort's numpy scalar

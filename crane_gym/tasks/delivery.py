@@ -31,6 +31,12 @@ class RewardWeights:
     #: penalty (0: off). Not potential-based: it makes waiting far from the target cost
     #: more than waiting near it, where ``progress`` pays for the approach whenever it comes.
     distance: float = 0.0
+    #: per control step, times how far the least holding-load reserve (the load of the
+    #: wheels off a support edge, the model doc's section 3) is below ``reserve_level_n``
+    #: [per N], a penalty (0: off): it charges the agent for passing where a shield with
+    #: that buffer would step in, so that it may learn to keep clear of it.
+    reserve: float = 0.0
+    reserve_level_n: float = 20.0  #: the level ``reserve`` charges below [N] (not a weight)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -70,6 +76,8 @@ class Step:
     margin: Any  #: analytic force-angle margin [rad]
     bucked: Any
     wheel_lift: Any
+    #: least holding-load reserve over the support edges [N] (inf: not known, no charge)
+    reserve: Any = math.inf
 
 
 def swing_measures(angles: tuple[Any, ...], xp: Any = math) -> tuple[Any, Any]:
@@ -148,6 +156,7 @@ class DeliveryTask:
             "effort": -w.effort * effort,
             "bucking": _where(step.bucked, -w.bucking, 0.0),
             "distance": -w.distance * distance,
+            "reserve": _where(True, -w.reserve * np.maximum(w.reserve_level_n - step.reserve, 0.0), distance),
         }
         self._distance = _where(active, distance, self._distance)
         return terms, delivered

@@ -11,6 +11,7 @@ from gymnasium.utils.env_checker import check_env
 
 import crane_gym
 from crane_gym.configio import ConfigError
+from crane_gym.dynamics import far_wheel_reserves
 from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
 
 FAST_IDS = list(crane_gym.FAST_ENV_IDS)
@@ -144,6 +145,34 @@ def test_the_distance_penalty_is_the_weight_times_the_distance_and_off_by_defaul
     np.testing.assert_allclose(rewards[0.05], rewards[0.0])  # the term changes nothing else
     with pytest.raises(ConfigError, match=r"reward_weights\.distance"):
         MobileBoomCraneFastVecEnv(num_envs=1, reward_weights={"distance": -1.0})
+
+
+def test_the_reserve_penalty_charges_each_newton_below_its_level():
+    """``reward_weights.reserve``: -w x how far the least support-edge reserve of the
+    wheel loads in info is below ``reserve_level_n``, 0 above it; off by default."""
+    level, w = 60.0, 0.01
+    envs = MobileBoomCraneFastVecEnv(
+        num_envs=8, payload_mass_range=(1.5, 2.5), reward_weights={"reserve": w, "reserve_level_n": level}
+    )
+    plain = MobileBoomCraneFastVecEnv(num_envs=8, payload_mass_range=(1.5, 2.5))
+    envs.reset(seed=3), plain.reset(seed=3)
+    rng = np.random.default_rng(3)
+    charged = free = 0
+    for _ in range(30):
+        action = rng.uniform(-1, 1, (8, 4)).astype(np.float32)
+        _, reward, _, _, info = envs.step(action)
+        _, plain_reward, _, _, plain_info = plain.step(action)
+        stepped = info["reward_time"] != 0.0
+        least = far_wheel_reserves(info["wheel_forces"].T).min(axis=0)
+        expected = -w * np.maximum(level - least, 0.0)
+        np.testing.assert_allclose(info["reward_reserve"][stepped], expected[stepped], rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(reward - info["reward_reserve"], plain_reward)  # nothing else changes
+        assert np.all(plain_info["reward_reserve"] == 0.0)
+        charged += int(np.count_nonzero(expected[stepped]))
+        free += int(np.count_nonzero(stepped & (least > level)))
+    assert charged > 0 and free > 0  # both sides of the level were seen
+    with pytest.raises(ConfigError, match=r"reward_weights\.reserve_level_n"):
+        MobileBoomCraneFastVecEnv(num_envs=1, reward_weights={"reserve_level_n": -1.0})
 
 
 def test_a_delivery_ends_the_episode_delivered():

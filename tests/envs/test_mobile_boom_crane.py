@@ -11,6 +11,7 @@ from gymnasium.utils.env_checker import check_env
 
 import crane_gym
 from crane_gym.configio import ConfigError
+from crane_gym.dynamics import far_wheel_reserves
 from crane_gym.wrappers import SafetyGymnasiumStepAPI
 
 IDS = list(crane_gym.ENV_IDS)
@@ -97,11 +98,22 @@ def test_reward_terms_sum_to_the_reward_and_cost_parts():
     for _ in range(60):
         _, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
         terms = [v for k, v in info.items() if k.startswith("reward_")]
-        assert len(terms) == 7 and reward == pytest.approx(sum(terms))
+        assert len(terms) == 8 and reward == pytest.approx(sum(terms))
         assert info["cost"] == max(info["cost_bucking"], info["cost_low_margin"])
         assert info["wheel_forces"].shape == (4,)
         if terminated or truncated:
             env.reset()
+
+
+def test_the_reserve_penalty_is_charged_on_the_simulated_wheel_loads():
+    """As in the fast env: -w x newtons the least support-edge reserve of
+    ``info["wheel_forces"]`` is below the level (a level above any reserve: every step)."""
+    env = gymnasium.make("MobileBoomCrane-v0", reward_weights={"reserve": 0.01, "reserve_level_n": 1e3})
+    env.reset(seed=2)
+    for _ in range(5):
+        _, _, _, _, info = env.step(np.array([0.5, 0.0, 0.5, 0.0], np.float32))
+        least = float(far_wheel_reserves(info["wheel_forces"][:, None]).min())
+        assert info["reward_reserve"] == pytest.approx(-0.01 * (1e3 - least), rel=1e-12) and least < 1e3
 
 
 def test_actions_are_checked_and_clipped():
