@@ -1,0 +1,14 @@
+# crane-gym shield-eval-all --config configs/shield/eval_reserve_horizon.yaml --out-dir results/shield/reserve_horizon
+# ppo_reserve (the reserve penalty; its control ppo_explore) and ppo_double_horizon (gamma
+# 0.995; its control ppo_double_explore), results/models/README.md, without and with the
+# shield, on the heavy seeds of eval_explore.yaml, to set beside results/shield/explore/
+# seed by seed.
+policies: []
+pendulums: [single, double]
+models:
+  single: [model:results/models/ppo_reserve/seed0]
+  double: [model:results/models/ppo_double_horizon/seed0]
+episodes: 100           # per cell and arm, as eval_explore.yaml
+payload_mass: [1.5, 2.5]  # kg, as eval.yaml
+seed: 100000            # eval.yaml's seeds
+threshold_n: 20.0
