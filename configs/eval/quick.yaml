@@ -1,7 +1,7 @@
 # python -m agents.evaluate --grid configs/eval/quick.yaml --out runs/quick --cache none
-# The README's main job: the best committed full-action PPO agent (ppo_explore, seed 0) against the ZV
-# baseline, shield off and on, 20 episodes each, nominal regime (a few minutes on 2
-# cores). results/evaluation.md is the full grid.
+# The README's main job: the best committed single-pendulum PPO agent (ppo_explore)
+# against the ZV baseline, shield off and on, 20 episodes each, nominal regime (a few
+# minutes on 2 cores). results/evaluation.md is the full grid.
 agents:
   PPO full action: [results/models/ppo_explore/seed0]
 baselines: [zv]
