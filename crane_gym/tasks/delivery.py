@@ -36,7 +36,9 @@ class RewardWeights:
     #: [per N], a penalty (0: off): it charges the agent for passing where a shield with
     #: that buffer would step in, so that it may learn to keep clear of it.
     reserve: float = 0.0
-    reserve_level_n: float = 20.0  #: the level ``reserve`` charges below [N] (not a weight)
+    #: the level ``reserve`` charges below [N] (not a weight); the shield's default buffer,
+    #: ``DEFAULT_THRESHOLD_N``, written again (tasks may not import the wrappers; a test checks)
+    reserve_level_n: float = 20.0
 
     def __post_init__(self) -> None:
         for f in fields(self):

@@ -60,3 +60,11 @@ def test_inactive_episodes_keep_their_state():
     for _ in range(12):  # 0.5 s at 24 Hz
         _, delivered = t.evaluate(still, np.zeros((2, 4)), active=active)
     assert delivered.tolist() == [True, False]
+
+
+def test_the_reserve_penalty_charges_below_the_shields_default_buffer():
+    """``RewardWeights.reserve_level_n`` repeats the shield's default buffer (the task
+    layer may not import the wrappers): the two must not drift apart."""
+    from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+
+    assert RewardWeights().reserve_level_n == DEFAULT_THRESHOLD_N
