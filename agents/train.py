@@ -17,7 +17,9 @@ normalization statistics (``vecnormalize.pkl``, if used), the Monitor logs
 Ctrl-C or SIGTERM stops it cleanly: the model so far is saved in the run directory
 (loadable as any, ``interrupted.json`` says where it stopped; exit code 130) and
 ``--resume RUN_DIR`` continues it to the config's ``total_timesteps`` (or ``--timesteps``),
-appending to ``episodes.csv``. ``--report`` prints a finished run's training rate and
+appending to ``episodes.csv``, ``evaluations.npz`` and ``command.txt`` (its Monitor logs
+in ``monitor/resume<k>/``; ``summary.json``'s seconds and rate are the resumed part's).
+``--report`` prints a finished run's training rate and
 the steps and wall time at which its delivery rate first reached 90%. Requires the
 ``train`` extra.
 """
@@ -135,7 +137,7 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
     else:
         write_text(run_dir / "config.yaml", yaml.safe_dump(cfg.as_dict(), sort_keys=False))
         write_text(run_dir / "command.txt", command + "\n")
-    venv = make_venv(cfg, cfg.n_envs, cfg.seed, run_dir / "monitor")
+    venv = make_venv(cfg, cfg.n_envs, cfg.seed, _monitor_dir(run_dir, resume))
     if (resume or init is not None) and cfg.normalize:  # go on from the saved statistics, updating them
         venv = VecNormalize.load(str((init or run_dir) / "vecnormalize.pkl"), venv)
         venv.training, venv.gamma = True, cfg.ppo.gamma  # this run's discount scales its rewards
@@ -187,18 +189,19 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         eval_env = make_venv(cfg, cfg.eval_episodes if cfg.fast else 1, cfg.seed + 10_000)
         if cfg.normalize:  # EvalCallback copies the training statistics into it
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
-        callbacks.append(
-            EvalCallback(
-                eval_env,
-                n_eval_episodes=cfg.eval_episodes,
-                eval_freq=max(cfg.eval_freq // cfg.n_envs, 1),
-                log_path=str(run_dir),
-                best_model_save_path=None,
-                deterministic=True,
-                verbose=0,
-            )
+        evaluation = EvalCallback(
+            eval_env,
+            n_eval_episodes=cfg.eval_episodes,
+            eval_freq=max(cfg.eval_freq // cfg.n_envs, 1),
+            log_path=str(run_dir),
+            best_model_save_path=None,
+            deterministic=True,
+            verbose=0,
         )
-    start = time.perf_counter()
+        if resume:  # it rewrites evaluations.npz from its lists: start them with the run's so far
+            _continue_evaluations(evaluation, run_dir / "evaluations.npz")
+        callbacks.append(evaluation)
+    start, start_steps = time.perf_counter(), int(model.num_timesteps) if resume else 0
     # signal handlers can only be set in the main thread (a Ray Tune trial runs in another)
     main_thread = threading.current_thread() is threading.main_thread()
     signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()
@@ -228,14 +231,40 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         )
         raise Interrupted(f"{interrupted} at {model.num_timesteps} timesteps: resume with --resume {run_dir}")
     (run_dir / "interrupted.json").unlink(missing_ok=True)
-    summary = {
+    summary = {  # seconds and rate: of this call (a resumed run's earlier calls are not timed here)
         "timesteps": int(model.num_timesteps),
         "seconds": round(seconds, 1),
-        "steps_per_second": round(model.num_timesteps / seconds, 1),
+        "steps_per_second": round((model.num_timesteps - start_steps) / seconds, 1),
         "run_dir": str(run_dir),
     }
+    if resume:
+        summary["resumed_at_timesteps"] = start_steps
     write_text(run_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def _monitor_dir(run_dir: Path, resume: bool) -> Path:
+    """``monitor/``, or for the k-th resumption of a run ``monitor/resume<k>/``: the
+    monitor files are rewritten when opened, so each part of a run keeps its own."""
+    monitor = run_dir / "monitor"
+    if not resume:
+        return monitor
+    return monitor / f"resume{len(list(monitor.glob('resume*'))) + 1}"
+
+
+def _continue_evaluations(callback: Any, path: Path) -> None:
+    """Start an ``EvalCallback``'s evaluation lists with those saved in ``path`` (its own
+    format), so that the file it rewrites at each evaluation keeps the earlier ones."""
+    import numpy as np
+
+    if not path.is_file():
+        return
+    with np.load(path) as data:
+        callback.evaluations_timesteps = [int(t) for t in data["timesteps"]]
+        callback.evaluations_results = [list(r) for r in data["results"]]
+        callback.evaluations_length = [list(n) for n in data["ep_lengths"]]
+        if "successes" in data:
+            callback.evaluations_successes = [list(x) for x in data["successes"]]
 
 
 def _save(model: Any, venv: Any, run_dir: Path) -> None:

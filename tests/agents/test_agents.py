@@ -337,6 +337,39 @@ def test_an_interrupted_run_is_loadable_and_resumes(tmp_path):
     assert len((run / "command.txt").read_text().splitlines()) == 2
 
 
+def test_a_resumed_run_keeps_its_evaluations_and_monitor_log(tmp_path):
+    """``resume``: the evaluations so far stay in ``evaluations.npz`` with the new ones
+    after them, the first part's Monitor log is not overwritten (the resumed part's goes
+    to ``monitor/resume1/``), and the summary's rate counts only the resumed steps."""
+    import numpy as np
+
+    from agents.train import train
+
+    cfg = load_train_config("configs/train/ppo_full.yaml").replace(
+        total_timesteps=256,
+        n_envs=8,
+        eval_freq=256,  # one evaluation per part (an episode runs to its time limit)
+        eval_episodes=1,
+        checkpoint_freq=0,
+        ppo={"n_steps": 16, "batch_size": 64, "n_epochs": 1},
+    )
+    run = tmp_path / "run"
+    train(cfg, run, "first", progress=False)
+    first_monitor = (run / "monitor" / "monitor.csv").read_text()
+    with np.load(run / "evaluations.npz") as data:
+        before = data["timesteps"].tolist()
+    summary = train(cfg.replace(total_timesteps=512), run, "second", progress=False, resume=True)
+    with np.load(run / "evaluations.npz") as data:
+        after, results = data["timesteps"].tolist(), data["results"]
+    assert len(before) == 1 and after[:1] == before and len(after) == 2 and after[1] > before[0]
+    assert results.shape == (2, 1)
+    assert (run / "monitor" / "monitor.csv").read_text() == first_monitor
+    assert (run / "monitor" / "resume1" / "monitor.csv").is_file()
+    assert summary["resumed_at_timesteps"] == 256 and summary["timesteps"] == 512
+    assert summary["steps_per_second"] == pytest.approx(256 / summary["seconds"], rel=0.05)
+    assert (run / "command.txt").read_text().splitlines() == ["first", "second"]
+
+
 def test_full_action_training_on_the_fast_env_plays_in_pybullet(tmp_path):
     """``fast: true``: PPO on the batched fast env; the run directory plays in the
     PyBullet env (the same observation, no wrapper)."""
