@@ -1,12 +1,14 @@
-"""``shield-eval``, ``shield-eval-all``, ``shield-calibrate``: the stability shield's experiments."""
+"""``shield-eval``, ``shield-eval-all``, ``shield-compare``, ``shield-calibrate``: the stability shield's experiments."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
 
 from crane_gym.cli.common import add_batch_args, at_least, batch_command, emit
+from crane_gym.errors import UserError
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
@@ -46,8 +48,36 @@ def cmd_shield_eval_all(args: argparse.Namespace) -> None:
 
     cfg = configio.load(EvalConfig, args.config)
     command = batch_command(args)
+    if args.fast_envs is not None:  # the config's cells and seeds, screened on the fast env
+        cfg = dataclasses.replace(cfg, fast_envs=at_least(args.fast_envs, "--fast-envs"))
+        command += f" --fast-envs {args.fast_envs}"
     for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers):
         print(f"wrote {path}")
+
+
+def cmd_shield_compare(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.shield import compare_cells, read_cells
+
+    cells = []
+    for flag, (path, name) in (("--first", args.first), ("--second", args.second)):
+        found = read_cells(path, flag)
+        if name not in found:
+            raise UserError(f"{flag}: {path} has no cell {name!r}; it has {', '.join(found)}")
+        cells.append(found[name])
+    result = compare_cells(*cells)
+    lines = [f"first: {args.first[1]} ({args.first[0]}); second: {args.second[1]} ({args.second[0]})"]
+    for arm, r in result.items():
+        t = r["time_both_delivered"]
+        time = (
+            f"{t['first_mean_time_s']:.2f} vs {t['second_mean_time_s']:.2f} s ({t['episodes']})"
+            if t["episodes"]
+            else "-"
+        )
+        lines.append(
+            f"{arm}: {r['episodes']} seeds paired, delivered {r['first_delivered']} -> {r['second_delivered']} "
+            f"(+{r['gained']} -{r['lost']}), same outcome {r['same']}; time both delivered {time}"
+        )
+    emit(args, result, "\n".join(lines))
 
 
 def cmd_shield_calibrate(args: argparse.Namespace) -> None:
@@ -102,7 +132,21 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("shield-eval-all", help="every cell of a config with and without the shield (results/shield)")
     add_batch_args(p, "configs/shield/eval.yaml", "results/shield")
+    p.add_argument(
+        "--fast-envs",
+        type=int,
+        metavar="N",
+        help="screen the config's cells and seeds on the fast env (reduced model), N envs at a time",
+    )
     p.set_defaults(func=cmd_shield_eval_all)
+
+    p = sub.add_parser(
+        "shield-compare", help="two cells of shield_eval.json files seed by seed: deliveries gained and lost"
+    )
+    p.add_argument("--first", nargs=2, required=True, metavar=("FILE.json", "CELL"), help="e.g. single/zv")
+    p.add_argument("--second", nargs=2, required=True, metavar=("FILE.json", "CELL"))
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_compare)
 
     p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")
     p.add_argument("--config", default="configs/shield/calibrate.yaml")

@@ -210,15 +210,7 @@ class EvalConfig:
         that has it); a missing or foreign file is a ConfigError naming ``against``."""
         out: dict[str, Any] = {}
         for path in self.against_paths():
-            try:
-                cells = json.loads(Path(path).read_text())["cells"]
-            except (OSError, ValueError, KeyError, TypeError) as exc:
-                raise ConfigError(
-                    "against", f"{path} is not a readable shield_eval.json ({type(exc).__name__})"
-                ) from exc
-            if not isinstance(cells, dict):
-                raise ConfigError("against", f"{path} has no cells")
-            out = {**cells, **out}
+            out = {**read_cells(path, "against"), **out}
         return out
 
     def against_paths(self) -> tuple[str, ...]:
@@ -376,11 +368,50 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
     return [out_dir / "shield_eval.json", out_dir / "shield_eval.md", out_dir / "shield_eval.png"]
 
 
+def read_cells(path: str | Path, field: str) -> dict[str, Any]:
+    """The ``cells`` of a ``shield_eval.json``; a missing or foreign file is a
+    ConfigError naming ``field``."""
+    try:
+        cells = json.loads(Path(path).read_text())["cells"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ConfigError(field, f"{path} is not a readable shield_eval.json ({type(exc).__name__})") from exc
+    if not isinstance(cells, dict) or not cells:
+        raise ConfigError(field, f"{path} has no cells")
+    return cells
+
+
+def _records(cell: dict[str, Any], arm: str) -> list[Episode]:
+    return [Episode.from_dict(r) for r in cell.get(arm, {}).get("records", [])]
+
+
 def _agreement(other: dict[str, Any], cell: dict[str, Any], arm: str) -> dict[str, Any]:
     """:func:`~crane_gym.experiments.rollout.outcome_agreement` of one arm of a cell with
     the same arm of another run's cell (from their JSON records)."""
-    first, second = ([Episode.from_dict(r) for r in c.get(arm, {}).get("records", [])] for c in (other, cell))
-    return outcome_agreement(first, second)
+    return outcome_agreement(_records(other, arm), _records(cell, arm))
+
+
+def compare_cells(first: dict[str, Any], second: dict[str, Any]) -> dict[str, Any]:
+    """Two cells of ``shield_eval.json`` files (two policies, say, or one policy before
+    and after a change) seed by seed, per arm: the paired episodes, how many each
+    delivers, the deliveries the second ``gained`` and ``lost`` against the first,
+    :func:`~crane_gym.experiments.rollout.outcome_agreement`'s outcome pairs and
+    :func:`~crane_gym.experiments.rollout.paired_times` over the seeds both deliver."""
+    out: dict[str, Any] = {}
+    for arm in ("unshielded", "shielded"):
+        a, b = _records(first, arm), _records(second, arm)
+        agree = outcome_agreement(a, b)
+        ends = [key.split("/") for key, n in agree["pairs"].items() for _ in range(n)]
+        out[arm] = {
+            "episodes": agree["episodes"],
+            "first_delivered": sum(x == "delivered" for x, _ in ends),
+            "second_delivered": sum(y == "delivered" for _, y in ends),
+            "gained": sum(x != "delivered" and y == "delivered" for x, y in ends),
+            "lost": sum(x == "delivered" and y != "delivered" for x, y in ends),
+            "same": agree["same"],
+            "pairs": agree["pairs"],
+            "time_both_delivered": paired_times(a, b),
+        }
+    return out
 
 
 def _plot(cells: dict[str, Any], path: Path, command: str) -> None:

@@ -287,6 +287,50 @@ def test_shield_eval_all_sets_a_run_beside_another_seed_by_seed(tmp_path, monkey
     )
 
 
+def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_path, monkeypatch, capsys):
+    """``shield-compare``: two runs' cells paired by seed (a run of canned episodes and a
+    copy with two outcomes changed), per arm what each delivers, what the second gains
+    and loses, and the times over the seeds both deliver; a cell that is not there is
+    one line naming the flag. ``shield-eval-all --fast-envs`` screens a config's cells on
+    the fast env and records the flag in the command."""
+    from crane_gym.cli import main
+    from crane_gym.experiments import shield
+    from crane_gym.experiments.rollout import Episode
+
+    def canned(pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress):
+        assert fast_envs == 3
+        ends = ("delivered", "bucking", "delivered") if threshold is None else ("delivered", "time_limit", "time_limit")
+        return [Episode(s, end, 240, 10.0, 0.0, 5.0, 2.0) for s, end in zip(seeds, ends, strict=True)]
+
+    monkeypatch.setattr(shield, "fast_arm", canned)
+    config = tmp_path / "eval.yaml"
+    config.write_text("policies: [random]\npendulums: [single]\nepisodes: 3\nseed: 7\n")
+    screen = ["shield-eval-all", "--config", str(config), "--out-dir", str(tmp_path / "a"), "--fast-envs"]
+    assert main([*screen, "3"]) == 0
+    first = json.loads((tmp_path / "a" / "shield_eval.json").read_text())
+    assert first["command"].endswith("--fast-envs 3") and first["config"]["fast_envs"] == 3
+    second = json.loads(json.dumps(first))
+    records = second["cells"]["single/random"]["shielded"]["records"]
+    records[0]["outcome"], records[2]["outcome"] = "time_limit", "delivered"  # seed 7 lost, seed 9 gained
+    records[2]["time_s"] = 4.0
+    (tmp_path / "b.json").write_text(json.dumps(second))
+    capsys.readouterr()
+    argv = ["shield-compare", "--first", str(tmp_path / "a" / "shield_eval.json"), "single/random"]
+    assert main([*argv, "--second", str(tmp_path / "b.json"), "single/random", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    u, s = result["unshielded"], result["shielded"]
+    assert (u["episodes"], u["first_delivered"], u["second_delivered"], u["gained"], u["lost"]) == (3, 2, 2, 0, 0)
+    assert (s["first_delivered"], s["second_delivered"], s["gained"], s["lost"], s["same"]) == (1, 1, 1, 1, 1)
+    assert s["pairs"] == {"delivered/time_limit": 1, "time_limit/delivered": 1, "time_limit/time_limit": 1}
+    assert s["time_both_delivered"]["episodes"] == 0 and u["time_both_delivered"]["episodes"] == 2
+    assert main([*argv, "--second", str(tmp_path / "b.json"), "single/zv"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "--second" in err and "single/random" in err
+    assert main([*argv, "--second", str(tmp_path / "missing.json"), "single/zv"]) == 2
+    assert "--second" in capsys.readouterr().err
+    assert main([*screen, "0"]) == 2 and "--fast-envs" in capsys.readouterr().err
+
+
 def test_configs_are_validated(tmp_path):
     from crane_gym.configio import ConfigError
     from crane_gym.configio import load as load_config
