@@ -84,7 +84,7 @@ candidates and backups, all in one set of numpy calls):
   segments with the tensions of ``stability/cable.py`` (centripetal terms from the
   predicted rates).
 * **Any swing** (``_cone_reserves``): where the predicted swing exceeds ``SWING_MAX``
-  (0.3 rad: the linear pendulum is not trusted beyond), the payload's pull is bounded
+  (single 0.6 rad, double 0.3: the linear pendulum is not trusted beyond), the payload's pull is bounded
   instead: a
   pendulum of amplitude A pulls the tip along its cable, inside the cone of half-angle A
   about the vertical, with at most m (3 - 2 cos A) (g + |a_tip|) (m g (3 - 2 cos A) at a
@@ -181,9 +181,10 @@ FALLBACK_TIE_N = 2.0
 #: is trusted for, per pendulum; beyond it the cone bound judges (module docstring).
 #: The single pendulum's prediction of a swinging crane at rest is within 2 N of the
 #: simulated wheel loads up to ``SWING_TESTED`` (tested), where the cone bound is up to
-#: tens of newtons below them: widening to it awaits the stress evaluation.
-SWING_MAX: dict[str, float] = {"single": 0.3, "double": 0.3}
+#: tens of newtons below them (at 0.3 rad it held agents standing still with a payload
+#: swinging just beyond: results/shield/README.md); the double's stays at 0.3 rad.
 SWING_TESTED = 0.6
+SWING_MAX: dict[str, float] = {"single": SWING_TESTED, "double": 0.3}
 #: Per pendulum, the swing [rad] beyond which a plan may not make the swing wider than it
 #: is now (its free swing's amplitude, ``free_swing``; plus ``SWING_SLACK``), None: no
 #: such barrier. The double pendulum's cone bound leaves out the lower segment's whip, and
