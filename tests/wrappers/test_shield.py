@@ -312,7 +312,6 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
     second = json.loads(json.dumps(first))
     records = second["cells"]["single/random"]["shielded"]["records"]
     records[0]["outcome"], records[2]["outcome"] = "time_limit", "delivered"  # seed 7 lost, seed 9 gained
-    records[2]["time_s"] = 4.0
     (tmp_path / "b.json").write_text(json.dumps(second))
     capsys.readouterr()
     argv = ["shield-compare", "--first", str(tmp_path / "a" / "shield_eval.json"), "single/random"]
