@@ -201,14 +201,14 @@ def train(cfg: TrainConfig, run_dir: Path, command: str, progress: bool = True, 
         if resume:  # it rewrites evaluations.npz from its lists: start them with the run's so far
             _continue_evaluations(evaluation, run_dir / "evaluations.npz")
         callbacks.append(evaluation)
-    start, start_steps = time.perf_counter(), int(model.num_timesteps) if resume else 0
+    start, start_steps = time.perf_counter(), int(model.num_timesteps)  # 0 unless resumed
     # signal handlers can only be set in the main thread (a Ray Tune trial runs in another)
     main_thread = threading.current_thread() is threading.main_thread()
     signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()
     previous = {sig: signal.signal(sig, _raise_interrupt) for sig in signals}
     interrupted = None
     try:
-        left = cfg.total_timesteps - (model.num_timesteps if resume else 0)
+        left = cfg.total_timesteps - start_steps
         if left > 0:
             model.learn(
                 left, callback=callbacks, progress_bar=progress, tb_log_name="ppo", reset_num_timesteps=not resume
