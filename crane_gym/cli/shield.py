@@ -15,7 +15,7 @@ from crane_gym.params import PENDULUMS
 
 def cmd_shield_eval(args: argparse.Namespace) -> None:
     from crane_gym.experiments.shield import shield_eval
-    from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+    from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
     at_least(args.episodes, "--episodes")
     at_least(args.workers, "--workers")
@@ -32,6 +32,7 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         args.seed,
         args.workers,
         recover=DEFAULT_RECOVER if args.recover is None else args.recover,
+        pushes=DEFAULT_PUSHES if args.pushes is None else args.pushes,
         progress=not args.json,
         fast_envs=args.fast_envs,
     )
@@ -118,6 +119,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--recover",
         action=argparse.BooleanOptionalAction,
         help="the shield's recovery below the buffer (default: on)",
+    )
+    p.add_argument(
+        "--pushes",
+        action=argparse.BooleanOptionalAction,
+        help="the shield's held pushes, a later switch to the backup (default: on)",
     )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")

@@ -30,7 +30,7 @@ from crane_gym.experiments.rollout import (
 )
 from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
 
 class Job(NamedTuple):
@@ -40,6 +40,7 @@ class Job(NamedTuple):
     threshold_n: float | None  #: None: unshielded
     seed: int
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery (``SafetyFilter``)
+    pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
 
 
 def run_episode(job: Job) -> Episode:
@@ -47,7 +48,9 @@ def run_episode(job: Job) -> Episode:
     from crane_gym.experiments.policies import make
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
-    env, policy = make(job.policy, job.pendulum, job.threshold_n, kwargs, job.seed, recover=job.recover)
+    env, policy = make(
+        job.policy, job.pendulum, job.threshold_n, kwargs, job.seed, recover=job.recover, pushes=job.pushes
+    )
     try:
         return play(env, policy, job.seed)
     finally:
@@ -72,6 +75,7 @@ def fast_arm(
     recover: bool = DEFAULT_RECOVER,
     num_envs: int = 256,
     progress: bool = True,
+    pushes: bool = DEFAULT_PUSHES,
 ) -> list[Episode]:
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
@@ -86,7 +90,7 @@ def fast_arm(
         num_envs=min(num_envs, len(seeds)), autoreset=False, pendulum=pendulum, **kwargs
     )
     if threshold_n is not None:
-        envs = VectorStabilityShield(envs, threshold_n, recover=recover)
+        envs = VectorStabilityShield(envs, threshold_n, recover=recover, pushes=pushes)
     name = "unshielded" if threshold_n is None else "shielded"
     return play_vector(envs, vector(policy, envs), seeds, f"fast {name} {pendulum} {policy}", progress)
 
@@ -102,9 +106,10 @@ def shield_eval(
     progress: bool = True,
     recover: bool = DEFAULT_RECOVER,
     fast_envs: int | None = None,
+    pushes: bool = DEFAULT_PUSHES,
 ) -> dict[str, Any]:
-    """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``:
-    with its recovery): each arm's summary and records, and ``shield_time_cost``, the mean
+    """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
+    ``pushes``: with its recovery, its held pushes): each arm's summary and records, and ``shield_time_cost``, the mean
     delivery times (first: unshielded) over the seeds delivered by both. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
     process, ``workers`` unused), else in PyBullet."""
@@ -113,12 +118,14 @@ def shield_eval(
     arms = {}
     for name, threshold in (("unshielded", None), ("shielded", threshold_n)):
         if fast_envs is not None:
-            arms[name] = fast_arm(pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress)
+            arms[name] = fast_arm(
+                pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes
+            )
             continue
-        jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover) for s in seeds]
+        jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover, pushes) for s in seeds]
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
-    result["shielded"]["threshold_n"], result["shielded"]["recover"] = threshold_n, recover
+    result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes)
     result["shield_time_cost"] = paired_times(arms["unshielded"], arms["shielded"])
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)
     return result
@@ -175,6 +182,7 @@ class EvalConfig:
     seed: int = 100_000  #: first seed (clear of the calibration seeds)
     threshold_n: float = DEFAULT_THRESHOLD_N
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
+    pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
     #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
     fast_envs: int | None = None
     #: None, or other runs' ``shield_eval.json`` (a path or a list: the same cells on the
@@ -183,8 +191,9 @@ class EvalConfig:
     against: str | tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.recover, bool):
-            raise ConfigError("recover", f"expected true or false, got {self.recover!r}")
+        for name in ("recover", "pushes"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
         if self.fast_envs is not None:
             as_int(self.fast_envs, "fast_envs")
         models_only = isinstance(self.policies, (list, tuple)) and not self.policies and self.models
@@ -308,6 +317,7 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
             progress,
             cfg.recover,
             cfg.fast_envs,
+            cfg.pushes,
         )
     others = cfg.other_cells()
     for name, cell in cells.items():
@@ -316,7 +326,7 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
     out_dir.mkdir(parents=True, exist_ok=True)
     data = {"command": command, "config": asdict(cfg), "cells": cells}
     write_text(out_dir / "shield_eval.json", json.dumps(data, indent=1) + "\n")
-    recovery = ", with recovery" if cfg.recover else ", without recovery"
+    recovery = (", with" if cfg.recover else ", without") + " recovery" + ("" if cfg.pushes else ", without pushes")
     where = "PyBullet" if cfg.fast_envs is None else f"the fast env (reduced model), {cfg.fast_envs} envs at a time"
     rows = [
         f"Generated by `{command}`: {where}, payload {cfg.payload_mass[0]:g}-{cfg.payload_mass[1]:g} kg, "

@@ -67,7 +67,7 @@ What the prediction leaves out, and how the filter covers it:
 The prediction, from a :class:`ShieldState` (one crane or a batch, each with its own
 candidates and backups, all in one set of numpy calls):
 
-* **Driven motion** (``_rollout``): the action's accelerations for one step, then the
+* **Driven motion** (``_rollout``): the action's accelerations for one step (a push: to its switch), then the
   backup: base, slew and luff decelerating toward rest at a fraction of their limits
   (``BACKUPS``: half and full), steering held, sampled every ``STRIDE`` control steps
   until all are at rest and one swing period longer (the slowest of the batch's
@@ -123,7 +123,23 @@ either (the first step, or after an infeasible one) is the most stable candidate
 executed (among those within
 ``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
 Which backup certified the executed plan (the gentlest that does) and when it takes
-over (``switch_time_s``: one control step; 0 for a replay) are reported.
+over (``switch_time_s``: one control step, a push's switch time; 0 for a replay) are
+reported.
+
+**Pushes: a later switch** (``pushes``, on by default: ``DEFAULT_PUSHES``): a plan need
+not switch to its backup after one step. The candidates also include *held pushes*: the
+base, the slew or the luff driven alone, either sign, at the largest step whose switch
+to half braking keeps ``BACKUP_JERK`` (``_push_candidates``), held for ``PUSH_STEPS``
+control steps before the backup brakes (the driven motion held, then braked, in
+``_rollout``; the swing solved through both). With a swing left undamped (the
+simulation's pendulum does not die out) every one-step plan of a crane standing still is
+predicted no better than standing still, and a crane at the buffer with its payload
+swinging was held for the rest of its episode; a push held against the swing takes
+some of it out, and one toward a stabler pose raises the reserve, and either is
+certified only if its whole plan keeps the level and the barriers. A certified push is
+the plan the filter replays (gatekeeper-style): while it still holds its action, a step
+where nothing new certifies goes on with it (``replay``), and only at its switch does
+the replay brake. ``push`` in the report: a push was executed.
 
 **Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
 stress evaluation): the candidates also include slewing and luffing up
@@ -234,6 +250,11 @@ RECOVERY_STEPS = (1.0, 0.25)
 RECOVERY_STEP_RAD = 0.01
 RECOVERY_GRADIENT_N_PER_RAD = 10.0
 _JERKS = (0.1, 0.25, 0.5, 1.0)  # the proposal reached from the last action by steps of at most these
+#: Whether the candidates include held pushes (``pushes``, module docstring).
+DEFAULT_PUSHES = True
+#: With ``pushes``: the switch times [control steps] of the pushes, each driving the base,
+#: the slew or the luff alone (either sign) before its backup brakes.
+PUSH_STEPS = (5, 9, 13)
 
 
 def _rates(s: Any) -> np.ndarray:
@@ -349,6 +370,7 @@ class ShieldReport:
     replay: bool  #: nothing new certified: the last certified plan's backup was executed
     level_n: float  #: the reserve the plan had to keep (``L``, module docstring)
     recovering: bool  #: a recovery candidate was executed (``recover``, module docstring)
+    push: bool  #: a held push was executed (``pushes``, module docstring)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -367,9 +389,11 @@ class SafetyFilter:
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
+        pushes: bool = DEFAULT_PUSHES,
     ) -> None:
-        if not isinstance(recover, bool):
-            raise UserError(f"recover: must be true or false, got {recover!r}")
+        for name, flag in (("recover", recover), ("pushes", pushes)):
+            if not isinstance(flag, bool):
+                raise UserError(f"{name}: must be true or false, got {flag!r}")
         for name, value, high, unit in (
             ("threshold_n", threshold_n, 1e4, "a number of newtons"),
             ("recovery_fraction", recovery_fraction, 1.0, "a fraction"),
@@ -378,10 +402,12 @@ class SafetyFilter:
                 raise UserError(f"{name}: must be {unit} in [0, {high:g}), got {value!r}")
         self.params, self.limits, self.dt = params, limits, dt
         self.threshold_n, self.recovery_fraction = float(threshold_n), float(recovery_fraction)
-        self.recover = recover
+        self.recover, self.pushes = recover, pushes
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
         self._plan = np.full(1, -1)  # per crane: index into BACKUPS of its certified plan, -1: none
+        self._held = np.zeros((1, 4))  # per crane: the action its certified plan holds before the switch
+        self._left = np.zeros(1, dtype=int)  # per crane: control steps it still holds it (0: switched)
         self._excursion = np.zeros(1)  # per crane: the remembered unmodelled excursion [N]
         # the tyre springs' step response: heave mode of the whole crane on its 4 springs
         mass = sum(body_masses(params, 0.0))
@@ -391,11 +417,12 @@ class SafetyFilter:
     def reset_size(self, n: int) -> None:
         """Filter ``n`` cranes from now on, with no plans yet."""
         self._plan, self._excursion = np.full(n, -1), np.zeros(n)
+        self._held, self._left = np.zeros((n, 4)), np.zeros(n, dtype=int)
 
     def reset(self, mask: Any = None) -> None:
         """Forget the certified plans (of the cranes where ``mask`` is true)."""
         which = slice(None) if mask is None else np.asarray(mask, dtype=bool)
-        self._plan[which], self._excursion[which] = -1, 0.0
+        self._plan[which], self._excursion[which], self._left[which] = -1, 0.0, 0
 
     # ------------------------------------------------------------------ prediction
     def modes(self, mass: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -415,19 +442,24 @@ class SafetyFilter:
         inverse = np.linalg.inv(shapes)
         return w, shapes, inverse, (inverse @ b) / w**2
 
-    def _first_step(self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray) -> tuple[np.ndarray, ...]:
-        """The rates after one control step of ``cmd`` (R, 4) (v, gamma, beta', alpha'),
-        the backup's braking (R, 3) [SI] of base, slew and luff, and the time [s] the
-        slowest row takes to brake to rest."""
+    def _first_step(
+        self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray, hold: np.ndarray | None = None
+    ) -> tuple[np.ndarray, ...]:
+        """The rates when the backup takes over, after ``cmd`` (R, 4) (v, gamma, beta',
+        alpha') held for ``hold`` (R,) [s] (default: one control step), the backup's
+        braking (R, 3) [SI] of base, slew and luff, and the time [s] from the end of the
+        first control step until the slowest row is at rest."""
         lim, dt = self.limits, self.dt
-        v1 = np.clip(s.v + cmd[:, 0] * dt, -lim.speed_max, lim.speed_max)
-        gamma1 = np.clip(s.gamma + cmd[:, 1] * dt, -lim.steer_max, lim.steer_max)
-        b1 = np.clip(s.beta_dot + cmd[:, 2] * dt, -lim.slew_rate_max, lim.slew_rate_max)
-        a1 = np.clip(s.alpha_dot + cmd[:, 3] * dt, -lim.luff_rate_max, lim.luff_rate_max)
+        h = np.full(len(cmd), dt) if hold is None else hold
+        v1 = np.clip(s.v + cmd[:, 0] * h, -lim.speed_max, lim.speed_max)
+        gamma1 = np.clip(s.gamma + cmd[:, 1] * h, -lim.steer_max, lim.steer_max)
+        b1 = np.clip(s.beta_dot + cmd[:, 2] * h, -lim.slew_rate_max, lim.slew_rate_max)
+        a1 = np.clip(s.alpha_dot + cmd[:, 3] * h, -lim.luff_rate_max, lim.luff_rate_max)
         brakes = braking[:, None] * np.array([lim.accel, lim.slew_accel, lim.luff_accel])  # (R, 3)
         # a rate that one step of braking stops is stopped over that step (as braking_action does)
         brakes = np.maximum(np.minimum(brakes, np.abs(np.stack([v1, b1, a1], axis=1)) / dt), 1e-9)
-        stop = float(np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes, initial=0.0))
+        to_rest = h - dt + np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes, axis=1)
+        stop = float(np.max(to_rest, initial=0.0))
         return v1, gamma1, b1, a1, brakes, stop
 
     def _ring(self, s: ShieldState) -> float:
@@ -437,55 +469,77 @@ class SafetyFilter:
         return 2.0 * math.pi / float(w[:, 0].min())
 
     def _rollout(
-        self, s: ShieldState, cmd: np.ndarray, braking: np.ndarray, ring: float, stop: float | None = None
-    ) -> tuple[Drive, np.ndarray]:
-        """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) for one
-        control step, then its backup: braking toward rest at ``braking`` (R,) of the
-        limits, steering held. Rows 0, 1: the kicks at the step's first instant and at the
-        switch to the backup, the change of acceleration amplified by the tyre springs'
-        overshoot (``kick_overshoot``); rows 2..T: the end of the step, then every
-        ``STRIDE`` steps until the slowest comes to rest (``stop`` [s] after the step,
+        self,
+        s: ShieldState,
+        cmd: np.ndarray,
+        braking: np.ndarray,
+        ring: float,
+        stop: float | None = None,
+        hold: np.ndarray | None = None,
+    ) -> tuple[Drive, np.ndarray, np.ndarray]:
+        """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) held for
+        ``hold`` (R,) [s] (the switch time; default one control step), then its backup:
+        braking toward rest at ``braking`` (R,) of the limits, steering held. Rows 0, 1:
+        the kicks at the step's first instant and at the switch to the backup, the change
+        of acceleration amplified by the tyre springs' overshoot (``kick_overshoot``);
+        rows 2..T: the end of the first step, then every ``STRIDE`` steps (and each
+        row's switch) until the slowest comes to rest (``stop`` [s] after the first step,
         when given: the horizon of a larger batch) and ``ring`` seconds more.
-        Returns the motion (T + 2, R) and the sample times (T + 2, 1) [s]."""
+        Returns the motion (T + 2, R), the sample times (T + 2, R) [s] and, per row, the
+        index among rows 2.. of its switch."""
         lim, dt = self.limits, self.dt
-        v1, gamma1, b1, a1, brakes, slowest = self._first_step(s, cmd, braking)
+        h = np.full(len(cmd), dt) if hold is None else hold
+        v1, gamma1, b1, a1, brakes, slowest = self._first_step(s, cmd, braking, h)
         stop = slowest if stop is None else stop
         # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
         steps = np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)
-        t = dt * np.concatenate(([1, 1], steps))[:, None]
-        tb = t - dt  # braking time so far
+        switch = np.rint(h / dt).astype(int)
+        steps = np.union1d(steps, switch)
+        t = np.concatenate(
+            [np.full((1, len(h)), dt), h[None], np.broadcast_to(dt * steps[:, None], (len(steps), len(h)))]
+        )
+        tb = np.maximum(t - h, 0.0)  # braking time so far
+        held = t <= h + 1e-9  # the action's own steps
 
-        def braked(rate: np.ndarray, brake: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-            """Rate, travel since the end of the first step, and acceleration."""
-            left = np.maximum(np.abs(rate) - brake * tb, 0.0)
-            run = np.minimum(tb, np.abs(rate) / brake)
-            travel = np.sign(rate) * (np.abs(rate) * run - 0.5 * brake * run**2)
-            return np.sign(rate) * left, travel, np.where(left > 0.0, -np.sign(rate) * brake, 0.0)
+        def driven(rate0: np.ndarray, acc: np.ndarray, rate1: np.ndarray, cap: float, brake: np.ndarray) -> tuple:
+            """Rate, travel from now (held: the trapezoid rule, exact unless the rate
+            saturates) and acceleration; after the switch: braking from ``rate1``."""
+            during = np.clip(rate0 + acc * np.minimum(t, h), -cap, cap)
+            left = np.maximum(np.abs(rate1) - brake * tb, 0.0)
+            run = np.minimum(tb, np.abs(rate1) / brake)
+            after = 0.5 * (rate0 + rate1) * h + np.sign(rate1) * (np.abs(rate1) * run - 0.5 * brake * run**2)
+            saturated = (np.abs(rate0 + acc * t) > cap) & (t > dt + 1e-9)
+            rate = np.where(held, during, np.sign(rate1) * left)
+            travel = np.where(held, 0.5 * (rate0 + during) * t, after)
+            accel = np.where(held, np.where(saturated, 0.0, acc), np.where(left > 0.0, -np.sign(rate1) * brake, 0.0))
+            return rate, travel, accel
 
-        v, _, v_dot = braked(v1, brakes[:, 0])
-        beta_dot, beta_travel, beta_ddot = braked(b1, brakes[:, 1])
-        alpha_dot, alpha_travel, alpha_ddot = braked(a1, brakes[:, 2])
-        backup = np.stack([v_dot[2], np.zeros_like(v1), beta_ddot[2], alpha_ddot[2]], axis=1)  # at the switch
-        first = t == dt  # the action's own step: its accelerations, the pose at its end
+        v, _, v_dot = driven(s.v, cmd[:, 0], v1, lim.speed_max, brakes[:, 0])
+        beta_dot, beta_travel, beta_ddot = driven(s.beta_dot, cmd[:, 2], b1, lim.slew_rate_max, brakes[:, 1])
+        alpha_dot, alpha_travel, alpha_ddot = driven(s.alpha_dot, cmd[:, 3], a1, lim.luff_rate_max, brakes[:, 2])
+        gamma = np.where(held, np.clip(s.gamma + cmd[:, 1] * t, -lim.steer_max, lim.steer_max), gamma1)
+        # the backup's accelerations at the switch
+        backup = np.stack(
+            [-np.sign(v1) * brakes[:, 0], np.zeros_like(v1), -np.sign(b1) * brakes[:, 1], -np.sign(a1) * brakes[:, 2]],
+            axis=1,
+        )
         drive = Drive(
             v=v,
-            gamma=np.broadcast_to(gamma1, v.shape),
-            beta=s.beta + 0.5 * (s.beta_dot + b1) * dt + beta_travel,
+            gamma=gamma,
+            beta=s.beta + beta_travel,
             beta_dot=beta_dot,
-            alpha=np.clip(s.alpha + 0.5 * (s.alpha_dot + a1) * dt + alpha_travel, lim.luff_min, lim.luff_max),
+            alpha=np.clip(s.alpha + alpha_travel, lim.luff_min, lim.luff_max),
             alpha_dot=alpha_dot,
         )
-        drive.v_dot = np.where(first, cmd[:, 0], v_dot)
-        drive.gamma_dot = np.where(first, cmd[:, 1], 0.0)
-        drive.beta_ddot = np.where(first, cmd[:, 2], beta_ddot)
-        drive.alpha_ddot = np.where(first, cmd[:, 3], alpha_ddot)
+        drive.v_dot, drive.beta_ddot, drive.alpha_ddot = v_dot, beta_ddot, alpha_ddot
+        drive.gamma_dot = np.where(held, cmd[:, 1], 0.0)
         before = s.accel.T
         gain = 1.0 + self.kick_overshoot
         kicks = (before + gain * (cmd - before), cmd + gain * (backup - cmd))
         for k, name in enumerate(("v_dot", "gamma_dot", "beta_ddot", "alpha_ddot")):
             for row, kick in enumerate(kicks):
                 getattr(drive, name)[row] = kick[:, k]
-        return drive, t
+        return drive, t, np.searchsorted(steps, switch)
 
     def _swing(
         self, s: ShieldState, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]
@@ -563,15 +617,17 @@ class SafetyFilter:
         stop: float | None = None,
         ring: float | None = None,
         first_only: bool = False,
+        hold: np.ndarray | None = None,
     ) -> Prediction:
         """The :class:`Prediction` of each row of ``s`` under its action ``cmd`` (R, 4) [SI]
         and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
-        ``first_only``: only the first instant is wanted (the rollout cut short).
+        ``first_only``: only the first instant is wanted (the rollout cut short);
+        ``hold`` (R,) [s]: the switch time (``_rollout``).
         The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
         by crane."""
         p = self.params
         ring = 0.0 if first_only else (self._ring(s) if ring is None else ring)
-        drive, t = self._rollout(s, cmd, braking, ring, stop)
+        drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold)
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
         cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np)
@@ -579,9 +635,13 @@ class SafetyFilter:
         tip = tuple(
             np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np)
         )
-        regular, widest_free = self._swing(s, t[2:], (tip[0][2:], tip[1][2:]))
-        # the kick rows: the swing at the step's start and at its end (the switch)
-        swing = [np.concatenate([now[:, None], x[:, :1], x], axis=1) for now, x in zip(s.swing, regular, strict=True)]
+        regular, widest_free = self._swing(s, t[2:, :1], (tip[0][2:], tip[1][2:]))
+        # the kick rows: the swing at the step's start and at the switch
+        cols = np.arange(len(switch))
+        swing = [
+            np.concatenate([now[:, None], x[:, switch, cols][:, None], x], axis=1)
+            for now, x in zip(s.swing, regular, strict=True)
+        ]
         phi, theta = swing[0], swing[1]
         segments = (phi[0], theta[0], phi[1], theta[1]) if p.is_double else (phi[0], theta[0])
         config = configuration(p, drive.alpha, drive.beta, *segments, xp=np)
@@ -705,6 +765,8 @@ class SafetyFilter:
         executed, used = proposed.copy(), np.where(passed, gentlest, -1)
         predicted, predicted_margin = reserve[idx, 0, gentlest], margin[idx, 0, gentlest]
         replay, infeasible, recovering = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool)
+        push = np.zeros(n, bool)
+        switch, held, left = np.where(passed, self.dt, 0.0), proposed.copy(), np.zeros(n, dtype=int)
         rest = np.flatnonzero(~passed)
         if rest.size:
             found = self._search(
@@ -717,6 +779,8 @@ class SafetyFilter:
                 room[rest],
                 keep[rest],
                 at_rest[rest],
+                self._held[rest],
+                self._left[rest],
             )
             (
                 executed[rest],
@@ -726,8 +790,12 @@ class SafetyFilter:
                 replay[rest],
                 infeasible[rest],
                 recovering[rest],
+                switch[rest],
+                push[rest],
+                held[rest],
+                left[rest],
             ) = found
-        self._plan = used.copy()
+        self._plan, self._held, self._left = used.copy(), held, left
         correction = np.linalg.norm(executed - proposed, axis=1)
         report = {
             "intervened": correction > 0.0,
@@ -738,34 +806,38 @@ class SafetyFilter:
             "predicted_margin_deg": np.degrees(predicted_margin),
             "infeasible": infeasible,
             "backup": np.array(_NAMES)[used],
-            "switch_time_s": np.where(replay | infeasible, 0.0, self.dt),
+            "switch_time_s": switch,
             "replay": replay,
             "level_n": level,
             "recovering": recovering,
+            "push": push,
         }
         return executed, report
 
-    def _predict(self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None) -> Prediction:
+    def _predict(
+        self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None, holds: np.ndarray | None = None
+    ) -> Prediction:
         """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup,
-        each field (N, C, backups). Only the plans where ``mask`` (N, C, backups) is true
-        are predicted (the others: reserves -inf, swing +inf), over the
-        horizon of all of them, so a plan's prediction does not depend on the mask."""
+        each field (N, C, backups); ``holds`` (N, C) or (C,): each candidate's switch time
+        in control steps (default 1). Only the plans where ``mask`` (N, C, backups) is true are
+        predicted (the others: reserves -inf, swing +inf), over the horizon of all of
+        them, so a plan's prediction does not depend on the mask."""
         n, c, _ = candidates.shape
         k = len(BACKUPS)
         rows = np.repeat(candidates.reshape(-1, 4), k, axis=0) * self.scale
         braking = np.tile(_FRACTIONS, n * c)
         crane = np.repeat(np.arange(n), c * k)
+        hold = self.dt * np.repeat(np.broadcast_to(1.0 if holds is None else holds, (n, c)).reshape(-1), k)
         if mask is None:
-            out = self._predict_rows(s.take(crane), rows, braking)
+            out = self._predict_rows(s.take(crane), rows, braking, hold=hold)
             return Prediction(*(x.reshape(n, c, k) for x in out))
-        stop, ring = self._first_step(s.take(crane), rows, braking)[-1], self._ring(s)
+        stop, ring = self._first_step(s.take(crane), rows, braking, hold)[-1], self._ring(s)
         sel = np.flatnonzero(np.asarray(mask).reshape(-1))
         out = [np.full(n * c * k, np.inf if f == "swing" else -np.inf) for f in Prediction._fields]
         if sel.size:
-            for full, part in zip(
-                out, self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring), strict=True
-            ):
-                full[sel] = part
+            part = self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring, hold=hold[sel])
+            for full, x in zip(out, part, strict=True):
+                full[sel] = x
         return Prediction(*(x.reshape(n, c, k) for x in out))
 
     def _reserve_now(self, s: ShieldState, action: np.ndarray) -> np.ndarray:
@@ -785,15 +857,23 @@ class SafetyFilter:
             & (pred.settled >= keep[:, None, None])
         )
 
-    def _smooth(self, s: ShieldState, candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
+    def _smooth(
+        self,
+        s: ShieldState,
+        candidates: np.ndarray,
+        hold: np.ndarray,
+        allowed: np.ndarray,
+        holds: np.ndarray | None = None,
+    ) -> np.ndarray:
         """(N, C, backups): whether a plan keeps every step change of the action within
         ``allowed`` (N,): from the last action to the candidate (N, C, 4), and from it to
-        its backup's braking action after the step (so a replayed backup is itself a
-        step within the limit)."""
+        its backup's braking action at the switch, after ``holds`` (N, C) or (C,) control steps
+        (default 1; so a replayed backup is itself a step within the limit)."""
         lim = self.limits
         rates = _rates(s)[:, None]  # (N, 1, 4)
         caps = np.array([lim.speed_max, np.inf, lim.slew_rate_max, lim.luff_rate_max])
-        after = np.clip(rates + candidates * self.scale * self.dt, -caps, caps)  # the rates after the step
+        steps = np.broadcast_to(1.0 if holds is None else np.asarray(holds, dtype=float), candidates.shape[:2])
+        after = np.clip(rates + candidates * self.scale * self.dt * steps[..., None], -caps, caps)  # at the switch
         jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in _FRACTIONS]
         first = np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9
         to_backup = np.stack(jumps, axis=2) <= BACKUP_JERK * allowed[:, None, None] + 1e-9
@@ -810,43 +890,53 @@ class SafetyFilter:
         room: np.ndarray,
         keep: np.ndarray,
         at_rest: np.ndarray,
+        held: np.ndarray,
+        left: np.ndarray,
     ) -> tuple[np.ndarray, ...]:
         """The cranes whose proposal is not certified: the nearest certified candidate,
-        else the replayed backup, else the most stable candidate (module docstring); with
-        ``recover``, a crane below the buffer that would be held (braking or the zero
-        action chosen) executes a certified recovery candidate instead. Returns the
-        executed actions, the backup used (-1: none), its predicted reserve and margin,
-        and the replay, infeasible and recovering flags."""
+        else the certified plan replayed (its action while it still holds it, ``held``
+        for ``left`` more steps, else its backup), else the most stable candidate (module
+        docstring); with ``recover``, a crane below the buffer that would be held (braking
+        or the zero action chosen) executes a certified recovery candidate instead.
+        Returns the executed actions, the backup used (-1: none), its predicted reserve
+        and margin, the replay, infeasible and recovering flags, the switch time [s], the
+        push flag (a push candidate executed), and the action the executed
+        plan holds and the steps it still holds it after this one."""
         n = s.n
         brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         reached = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
         first_brake = 1 + len(_SCALES) + len(zeroed)  # where the brakes are among the candidates
         recovery = self._recovery_candidates(s, hold, allowed) if self.recover else []
-        candidates = np.stack(
-            [
-                proposed,
-                *(c * proposed for c in _SCALES),
-                *zeroed,
-                *brakes,
-                np.zeros_like(proposed),
-                *reached,
-                *recovery,
-            ],
-            axis=1,
-        )
-        smooth = self._smooth(s, candidates, hold, allowed)
+        pushes = self._push_candidates(allowed) if self.pushes else []
+        listed = [proposed, *(c * proposed for c in _SCALES), *zeroed, *brakes, np.zeros_like(proposed), *reached]
+        first_rec = len(listed)
+        first_push = first_rec + len(recovery)
+        cont = first_push + len(pushes)  # the certified plan's held action, continued (pushes only)
+        listed += [*recovery, *(action for action, _ in pushes), *([held] if self.pushes else [])]
+        candidates = np.stack(listed, axis=1)
+        holds = np.ones(candidates.shape[:2])
+        holds[:, first_push:cont] = [steps for _, steps in pushes]
+        going = left > 0
+        if self.pushes:
+            holds[:, cont] = np.maximum(left, 1)
+        smooth = self._smooth(s, candidates, hold, allowed, holds)
         # predicted: the plans that may certify, the brakes (replayed) and, for a crane with
         # no plan to replay, every plan (the most stable is executed if none certifies)
         mask = smooth | (plan < 0)[:, None, None]
         mask[:, first_brake : first_brake + len(brakes)] = True
-        pred = self._predict(s, candidates, mask)
+        if self.pushes:
+            smooth[:, cont] &= going[:, None]  # only a plan that still holds its action goes on
+            mask[:, cont] = going[:, None]
+        pred = self._predict(s, candidates, mask, holds)
         reserve, margin = pred.reserve, pred.margin
         # each candidate's backup: the gentlest that certifies it, else the most stable
         ok = self._barriers(pred, level, room, keep) & smooth
         backup = np.where(ok.any(axis=2), np.argmax(ok, axis=2), np.argmax(reserve, axis=2))
         best = np.take_along_axis(reserve, backup[..., None], axis=2)[..., 0]
         best_margin = np.take_along_axis(margin, backup[..., None], axis=2)[..., 0]
+        if self.pushes:
+            best[:, cont] = np.where(going, best[:, cont], -np.inf)
         certified = ok.any(axis=2)
         distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
         any_certified = certified.any(axis=1)
@@ -857,31 +947,67 @@ class SafetyFilter:
         choice = np.where(any_certified, choice, np.argmin(np.where(tied, to_brake, np.inf), axis=1))
         recovering = np.zeros(n, bool)
         if recovery:  # below the buffer, held: up the gradient of R_rest instead, if certified
-            first_rec = candidates.shape[1] - len(recovery)
-            held = (choice >= first_brake) & (choice <= first_brake + len(brakes))  # the brakes or zero
-            rec_ok = certified[:, first_rec:]
-            override = any_certified & held & rec_ok.any(axis=1) & (at_rest < self.threshold_n)
+            held_still = (choice >= first_brake) & (choice <= first_brake + len(brakes))  # the brakes or zero
+            rec_ok = certified[:, first_rec:first_push]
+            override = any_certified & held_still & rec_ok.any(axis=1) & (at_rest < self.threshold_n)
             choice = np.where(override, first_rec + np.argmax(rec_ok, axis=1), choice)
-            recovering = any_certified & (choice >= first_rec)  # also where one is the nearest
+            recovering = any_certified & (choice >= first_rec) & (choice < first_push)  # also where one is the nearest
         idx = np.arange(n)
         executed = candidates[idx, choice]
         replay = ~any_certified & (plan >= 0)
         # a replay: a backup of the certified plan, braking at the fraction whose brake,
         # sustained, is now predicted safest (within FALLBACK_TIE_N: the smallest step from
-        # the last action), approached from the last action by steps of BACKUP_JERK allowed
+        # the last action), approached from the last action by steps of BACKUP_JERK allowed;
+        # a push still holding its action goes on to its switch, unless braking now is
+        # predicted safer
         safest = np.stack([reserve[:, first_brake + k, k] for k in range(len(brakes))], axis=1)
+        if self.pushes:
+            going &= reserve[idx, cont, np.maximum(plan, 0)] >= safest.max(axis=1)
+        continuing = replay & going
         braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
         jump = np.abs(braking - hold[:, None]).max(axis=2)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
-        plan = np.where(replay, np.argmin(np.where(tied, jump, np.inf), axis=1), np.maximum(plan, 0))
+        fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)
+        plan = np.where(replay & ~continuing, fraction, np.maximum(plan, 0))
         ramp = (BACKUP_JERK * allowed)[:, None]
         ramped = hold + np.clip(braking[idx, plan] - hold, -ramp, ramp)
-        executed = np.where(replay[:, None], ramped, executed)
+        executed = np.where(replay[:, None], np.where(continuing[:, None], held, ramped), executed)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))
-        sustained = first_brake + plan
+        sustained = np.where(continuing, cont, first_brake + plan)
         predicted = np.where(replay, reserve[idx, sustained, plan], best[idx, choice])
         predicted_margin = np.where(replay, margin[idx, sustained, plan], best_margin[idx, choice])
-        return executed, used, predicted, predicted_margin, replay, ~any_certified & ~replay, recovering
+        steps = np.where(any_certified, holds[idx, choice], 0.0)
+        steps = np.where(continuing, left, steps)
+        push = any_certified & (choice >= first_push) & (choice < cont)
+        new_left = np.where(any_certified, steps - 1, np.where(continuing, left - 1, 0)).astype(int)
+        new_held = np.where(any_certified[:, None], executed, held)
+        return (
+            executed,
+            used,
+            predicted,
+            predicted_margin,
+            replay,
+            ~any_certified & ~replay,
+            recovering,
+            steps * self.dt,
+            push,
+            new_held,
+            new_left,
+        )
+
+    def _push_candidates(self, allowed: np.ndarray) -> list[tuple[np.ndarray, int]]:
+        """With ``pushes``: (N, 4) actions driving the base, the slew or the luff alone,
+        either sign, at the largest step whose switch to half braking stays within
+        ``BACKUP_JERK`` times ``allowed`` (N,), each with its switch time [control steps]
+        (``PUSH_STEPS``; module docstring)."""
+        size = np.clip(np.minimum(allowed, BACKUP_JERK * allowed - BACKUPS["brake_half"]), 0.0, 1.0)
+        out = []
+        for j in (0, 2, 3):
+            for sign in (1.0, -1.0):
+                action = np.zeros((len(allowed), 4))
+                action[:, j] = sign * size
+                out.extend((action, steps) for steps in PUSH_STEPS)
+        return out
 
     def rest_gradient(self, s: ShieldState) -> np.ndarray:
         """(N, 2): the gradient of R_rest (``reserve_at_rest``) [N/rad] in slew beta and
@@ -950,13 +1076,14 @@ class StabilityShield(gym.Wrapper):
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
+        pushes: bool = DEFAULT_PUSHES,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not isinstance(base, ShieldableEnv):
             raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
         self.base: ShieldableEnv = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover)
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes)
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
         self.shield.reset()
@@ -998,13 +1125,14 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
         threshold_n: float = DEFAULT_THRESHOLD_N,
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
+        pushes: bool = DEFAULT_PUSHES,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not all(hasattr(base, name) for name in ("crane", "params", "limits", "dt")):
             raise TypeError(f"VectorStabilityShield needs the fast crane vector env, got {type(base).__name__}")
         self.base = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover)
+        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes)
         self.shield.reset_size(self.num_envs)
         self._ended = np.zeros(self.num_envs, dtype=bool)
 

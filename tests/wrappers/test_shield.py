@@ -52,6 +52,7 @@ def test_a_safe_action_passes_unchanged():
         "replay",
         "level_n",
         "recovering",
+        "push",
     }
     assert report["backup"] in BACKUPS and report["switch_time_s"] == env.unwrapped.dt and not report["replay"]
 
@@ -250,6 +251,9 @@ def test_shield_eval_cli(capsys):
     assert result["shielded"]["recover"]  # the default
     assert main([*argv, "--no-recover", "--episodes", "1"]) == 0
     assert not json.loads(capsys.readouterr().out)["shielded"]["recover"]
+    assert result["shielded"]["pushes"]  # the default
+    assert main([*argv, "--no-pushes", "--episodes", "1"]) == 0
+    assert not json.loads(capsys.readouterr().out)["shielded"]["pushes"]
     assert main([*argv, "--fast-envs", "0"]) == 2
     assert main(["shield-eval", "--policy", "zv", "--fast-envs", "2"]) == 2  # a planner per env: PyBullet only
     assert main([*argv, "--fast-envs", "2"]) == 0  # the fast env: the same report
@@ -297,7 +301,7 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
     from crane_gym.experiments import shield
     from crane_gym.experiments.rollout import Episode
 
-    def canned(pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress):
+    def canned(pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes):
         assert fast_envs == 3
         ends = ("delivered", "bucking", "delivered") if threshold is None else ("delivered", "time_limit", "time_limit")
         return [Episode(s, end, 240, 10.0, 0.0, 5.0, 2.0) for s, end in zip(seeds, ends, strict=True)]
@@ -344,9 +348,10 @@ def test_configs_are_validated(tmp_path):
     with pytest.raises(ConfigError, match="models"):
         load_config(EvalConfig, bad)
     assert load_config(EvalConfig, "configs/shield/eval_recover.yaml").recover and evaluation.recover
-    bad.write_text("recover: 1\n")
-    with pytest.raises(ConfigError, match="recover"):
-        load_config(EvalConfig, bad)
+    for field in ("recover", "pushes"):
+        bad.write_text(f"{field}: 1\n")
+        with pytest.raises(ConfigError, match=field):
+            load_config(EvalConfig, bad)
     models_only = load_config(EvalConfig, "configs/shield/eval_double_long.yaml")  # policies: [], models only
     assert models_only.cells() == [("double", "model:results/models/ppo_double_long/seed0")]
     for text in ("policies: []", "policies: []\nmodels: {}"):  # no cell to run
@@ -439,9 +444,10 @@ def test_recover_drives_a_held_crane_below_the_buffer_toward_a_stabler_pose(reco
         assert recovering == 0 and at_rest() == pytest.approx(start, abs=0.1)
 
 
-def test_recover_must_be_a_bool():
-    with pytest.raises(ValueError, match="recover"):
-        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recover="yes")
+@pytest.mark.parametrize("flag", ["recover", "pushes"])
+def test_shield_flags_must_be_bools(flag):
+    with pytest.raises(ValueError, match=flag):
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), **{flag: "yes"})
 
 
 def test_a_light_payload_is_left_alone_by_a_smooth_policy():
@@ -616,8 +622,8 @@ def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
     shield.threshold_n, shield.recovery_fraction = 9999.0, 0.0  # nothing can certify
     predict = shield._predict
 
-    def set_brakes(s, candidates, mask=None):
-        pred = predict(s, candidates, mask)
+    def set_brakes(s, candidates, mask=None, holds=None):
+        pred = predict(s, candidates, mask, holds)
         reserve = pred.reserve.copy()
         for name, extra in (("brake_half", 0.0), ("brake_full", ahead)):
             brake = shield.braking_action(s, np.full(s.n, BACKUPS[name]))
@@ -656,8 +662,8 @@ def test_a_replay_compares_the_brakes_sustained(monkeypatch):
     predict = shield._predict
     half, full = list(BACKUPS).index("brake_half"), list(BACKUPS).index("brake_full")
 
-    def set_brakes(s, candidates, mask=None):
-        pred = predict(s, candidates, mask)
+    def set_brakes(s, candidates, mask=None, holds=None):
+        pred = predict(s, candidates, mask, holds)
         reserve = pred.reserve.copy()
         for name, then_half, then_full in (("brake_half", -50.0, -40.0), ("brake_full", -60.0, -40.0)):
             rows = np.all(candidates == shield.braking_action(s, np.full(s.n, BACKUPS[name]))[:, None], axis=2)
@@ -798,3 +804,125 @@ def test_a_crane_below_the_buffer_does_not_ratchet_toward_tipping(monkeypatch):
     monkeypatch.setattr(shield_module, "SETTLED_SLACK_N", 1e9)  # no settled barrier
     start, lowest = lowest_rest_reserve()
     assert lowest < start - 2.0, (start, lowest)
+
+
+def test_a_held_push_is_rolled_out_held_then_braked():
+    """``_rollout`` with a switch after k steps: the slew's acceleration a held from rest
+    for k dt (rate a k dt, travel a (k dt)^2 / 2 at the switch), then braked at b to rest
+    (a further (a k dt)^2 / (2 b)); with the switch after one step it is the one-step plan."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env.reset(seed=0, options=SIDE["single"])
+    shield, base = env.shield, env.unwrapped
+    s = ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False)
+    dt, k, a = shield.dt, 9, 0.3  # rad/s^2
+    cmd, braking = np.array([[0.0, 0.0, a, 0.0]]), np.array([BACKUPS["brake_half"]])
+    drive, t, switch = shield._rollout(s, cmd, braking, ring=0.5, hold=np.array([k * dt]))
+    b = BACKUPS["brake_half"] * shield.limits.slew_accel
+    row = 2 + switch[0]
+    assert t[row, 0] == pytest.approx(k * dt) and t[1, 0] == pytest.approx(k * dt)
+    assert drive.beta_dot[row, 0] == pytest.approx(a * k * dt)
+    assert drive.beta[row, 0] - s.beta[0] == pytest.approx(0.5 * a * (k * dt) ** 2)
+    assert drive.beta_ddot[row, 0] == pytest.approx(a) and drive.beta_ddot[row + 1, 0] == pytest.approx(-b)
+    assert drive.beta_dot[-1, 0] == 0.0
+    assert drive.beta[-1, 0] - s.beta[0] == pytest.approx(0.5 * a * (k * dt) ** 2 + (a * k * dt) ** 2 / (2 * b))
+    one, t_one, _ = shield._rollout(s, cmd, braking, ring=0.5)
+    held, t_held, _ = shield._rollout(s, cmd, braking, ring=0.5, hold=np.array([dt]))
+    np.testing.assert_array_equal(t_one, t_held)
+    for name in ("beta", "beta_dot", "beta_ddot", "v", "alpha"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(held, name))
+
+
+def _swinging_at_rest(pushes=True):
+    """SIDE (single) at rest with its payload swinging (a slew pulse, unshielded), the
+    buffer halfway between standing still's prediction and the reserve at rest; the
+    shielded env (no recovery, the level the buffer itself) and the two reserves."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recovery_fraction=0.0, recover=False, pushes=pushes)
+    env.reset(seed=0, options=SIDE["single"])
+    shield, base = env.shield, env.unwrapped
+    for a in [1.0] * 12 + [-1.0] * 12:
+        base.step(np.array([0.0, 0.0, a, 0.0], np.float32))
+    still, _ = shield.predict(base.crane_state(), base.payload_mass, np.zeros(4))
+    start = _at_rest(env)
+    shield.threshold_n = 0.5 * (still + start)
+    return env, still, start
+
+
+def _at_rest(env):
+    base = env.unwrapped
+    return env.shield.reserve_at_rest(ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False))[0]
+
+
+@pytest.mark.parametrize("pushes", [False, True])
+def test_pushes_free_a_crane_held_by_its_swinging_payload(pushes):
+    """A crane at rest whose payload swings, asked to stand still, with a buffer between
+    standing still's prediction and its reserve at rest: without pushes it is held at
+    every step; with them, certified pushes move it on (a stabler pose, the swing taken
+    out) and the brake it was asked for passes again, its simulated reserve never far
+    below its reserve at rest."""
+    from crane_gym.dynamics.model import far_wheel_reserves
+
+    env, still, start = _swinging_at_rest(pushes)
+    shield, base = env.shield, env.unwrapped
+    assert start - still > 2.0  # the swing costs standing still this much
+    intervened, pushed, least = 0, 0, np.inf
+    for _ in range(120):
+        *_, info = env.step(shield.braking_action(base.crane_state()).astype(np.float32))
+        intervened += info["shield"]["intervened"]
+        pushed += info["shield"]["push"]
+        least = min(least, far_wheel_reserves(np.asarray(info["wheel_forces"])).min())
+    if pushes:
+        assert pushed > 0 and intervened < 40 and _at_rest(env) >= start
+    else:
+        assert pushed == 0 and intervened == 120
+    assert least > start - 3.0
+
+
+def _pushed(env):
+    """Stand ``env`` (``_swinging_at_rest``) still until the shield pushes; the report."""
+    shield, base = env.shield, env.unwrapped
+    for _ in range(40):
+        *_, info = env.step(shield.braking_action(base.crane_state()).astype(np.float32))
+        if info["shield"]["push"]:
+            return info["shield"]
+    raise AssertionError("no push")
+
+
+def test_a_certified_push_is_replayed_to_its_switch(monkeypatch):
+    """Gatekeeper: where nothing new certifies, a certified push goes on holding its
+    action (``replay``, the switch one step nearer), and only then brakes."""
+    env, *_ = _swinging_at_rest()
+    shield, base = env.shield, env.unwrapped
+    report = _pushed(env)
+    assert report["switch_time_s"] > 2 * shield.dt
+    pushed, switch = report["executed"], report["switch_time_s"]
+    monkeypatch.setattr(shield, "levels", lambda s, at_rest=None: np.full(s.n, 9999.0))  # nothing certifies now
+    steps = round(switch / shield.dt) - 1
+    for k in range(steps):
+        executed, later = shield.filter(base.crane_state(), base.payload_mass, np.ones(4))
+        assert later.replay and not later.push and later.switch_time_s == pytest.approx(switch - (k + 1) * shield.dt)
+        np.testing.assert_array_equal(executed, pushed)
+        base.step(executed.astype(np.float32))
+    executed, later = shield.filter(base.crane_state(), base.payload_mass, np.ones(4))
+    assert later.replay and later.switch_time_s == 0.0
+    assert np.sign(executed[np.flatnonzero(pushed)[0]]) == -np.sign(pushed[np.flatnonzero(pushed)[0]])  # braking
+
+
+def test_a_push_predicted_less_safe_than_braking_now_is_not_replayed(monkeypatch):
+    """Where nothing new certifies and going on with the push is now predicted less safe
+    than braking (set here), the replay brakes at once."""
+    env, *_ = _swinging_at_rest()
+    shield, base = env.shield, env.unwrapped
+    pushed = _pushed(env)["executed"]
+    monkeypatch.setattr(shield, "levels", lambda s, at_rest=None: np.full(s.n, 9999.0))  # nothing certifies now
+    predict = shield._predict
+
+    def worse_push(s, candidates, mask=None, holds=None):
+        pred = predict(s, candidates, mask, holds)
+        reserve = pred.reserve.copy()
+        reserve[np.all(candidates == pushed, axis=2)] = -100.0
+        return pred._replace(reserve=reserve)
+
+    monkeypatch.setattr(shield, "_predict", worse_push)
+    executed, report = shield.filter(base.crane_state(), base.payload_mass, np.ones(4))
+    assert report.replay and report.switch_time_s == 0.0 and report.predicted_reserve_n > -100.0
+    assert not np.array_equal(executed, pushed)
