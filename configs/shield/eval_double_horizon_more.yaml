@@ -11,3 +11,4 @@ episodes: 100           # per arm, as eval_reserve_horizon.yaml
 payload_mass: [1.5, 2.5]  # kg, as eval.yaml
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0
+pushes: false           # run before the held pushes (same shield as then: results/shield/README.md)

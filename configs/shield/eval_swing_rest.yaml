@@ -11,3 +11,4 @@ episodes: 100           # per cell and arm
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100100            # eval.yaml's seeds 100100-100199
 threshold_n: 20.0       # the default buffer
+pushes: false           # run before the held pushes (same shield as then: results/shield/README.md)

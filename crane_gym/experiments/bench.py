@@ -133,9 +133,14 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
         # and the 81-action grid (the second stage of a search)
         state, mass = shielded_env.unwrapped.crane_state(), shielded_env.unwrapped.payload_mass
         predict, grid = shielded_env.shield.predict, actions[:81]
+        without = StabilityShield(gymnasium.make(env_id), pushes=False)
+        without_rate, _ = _env_rate(without, actions, repeat)
+        without.close()
         shielded = {
             "shielded_env_steps_per_s": shielded_rate,
             "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
+            # the same shield without its held pushes (``pushes``), timed in this run
+            "shield_overhead_of_env_step_without_pushes": env_rate / without_rate - 1.0,
             "shield_interventions_per_step": interventions,
             "shield_predict_one_action_us": 1e6 * _best(lambda: predict(state, mass, actions[0]), 20, repeat),
             "shield_predict_81_actions_us": 1e6 * _best(lambda: predict(state, mass, grid), 5, repeat),

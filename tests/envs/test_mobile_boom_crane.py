@@ -233,6 +233,7 @@ def test_bench_env_prints_figures(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["MobileBoomCrane-v0"]["env_steps_per_s"] > 0
     assert data["MobileBoomCrane-v0"]["shielded_env_steps_per_s"] > 0
+    assert data["MobileBoomCrane-v0"]["shield_overhead_of_env_step_without_pushes"] > -1.0  # timed in the same run
     assert main(["bench", "sim", "--shield"]) == 2
 
 
