@@ -277,6 +277,12 @@ def test_shield_eval_all_sets_a_run_beside_another_seed_by_seed(tmp_path, monkey
     common = {"policies": ("random",), "pendulums": ("single",), "episodes": 2, "seed": 7, "fast_envs": 2}
     shield.evaluate_all(shield.EvalConfig(**common), tmp_path / "first", "test", progress=False)
     first = json.loads((tmp_path / "first" / "shield_eval.json").read_text())
+    from crane_gym.experiments import git_commit
+
+    assert (
+        first["commit"] == git_commit()
+        and f"at `{first['commit']}`" in (tmp_path / "first" / "shield_eval.md").read_text()
+    )
     first["cells"]["single/random"]["unshielded"]["records"][0]["outcome"] = "delivered"  # seed 7, elsewhere
     (tmp_path / "changed.json").write_text(json.dumps(first))
     paths = [str(tmp_path / "changed.json"), str(tmp_path / "first" / "shield_eval.json")]
