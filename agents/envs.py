@@ -89,9 +89,8 @@ def make_env(
 ) -> gym.Env:
     """The crane env for ``pendulum`` (``env_kwargs`` passed to it), shielded at
     ``shield_n`` newtons (None: not; ``recover``, ``pushes``: the shield's recovery, its
-    held pushes), with the residual
-    wrapper on ``residual`` (a baseline name, or None for plain PPO, correcting
-    ``residual_actions`` in ``residual_phase``)."""
+    held pushes), with the residual wrapper on ``residual`` (a baseline name, or None for
+    plain PPO, correcting ``residual_actions`` in ``residual_phase``)."""
     from crane_gym.wrappers import StabilityShield
 
     env = gym.make(env_id(pendulum), **(env_kwargs or {}))

@@ -110,8 +110,9 @@ def shield_eval(
     pushes: bool = DEFAULT_PUSHES,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
-    ``pushes``: with its recovery, its held pushes): each arm's summary and records, and ``shield_time_cost``, the mean
-    delivery times (first: unshielded) over the seeds delivered by both. With
+    ``pushes``: with its recovery, its held pushes): each arm's summary and records, and
+    ``shield_time_cost``, the mean delivery times (first: unshielded) over the seeds
+    delivered by both. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
     process, ``workers`` unused), else in PyBullet."""
     check_policy(policy)

@@ -67,8 +67,8 @@ What the prediction leaves out, and how the filter covers it:
 The prediction, from a :class:`ShieldState` (one crane or a batch, each with its own
 candidates and backups, all in one set of numpy calls):
 
-* **Driven motion** (``_rollout``): the action's accelerations for one step (a push: to its switch), then the
-  backup: base, slew and luff decelerating toward rest at a fraction of their limits
+* **Driven motion** (``_rollout``): the action's accelerations for one step (a push:
+  to its switch), then the backup: base, slew and luff decelerating toward rest at a fraction of their limits
   (``BACKUPS``: half and full), steering held, sampled every ``STRIDE`` control steps
   until all are at rest and one swing period longer (the slowest of the batch's
   payloads; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
