@@ -140,6 +140,7 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
             "shielded_env_steps_per_s": shielded_rate,
             "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
             # the same shield without its held pushes (``pushes``), timed in this run
+            "shielded_env_steps_per_s_without_pushes": without_rate,
             "shield_overhead_of_env_step_without_pushes": env_rate / without_rate - 1.0,
             "shield_interventions_per_step": interventions,
             "shield_predict_one_action_us": 1e6 * _best(lambda: predict(state, mass, actions[0]), 20, repeat),

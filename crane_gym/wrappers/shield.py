@@ -366,8 +366,10 @@ class ShieldReport:
     predicted_margin_deg: float  #: worst force-angle margin of the executed action
     infeasible: bool  #: nothing certified and no plan to replay: the most stable candidate was executed
     backup: str  #: the backup of the executed plan (``BACKUPS``; "" when infeasible)
-    switch_time_s: float  #: when that backup takes over: one control step, 0 for a replay
-    replay: bool  #: nothing new certified: the last certified plan's backup was executed
+    #: when that backup takes over: one control step, a push's switch time (a push
+    #: replayed: the time left to it), 0 for a replayed backup
+    switch_time_s: float
+    replay: bool  #: nothing new certified: the last certified plan was executed (a push going on, or its backup)
     level_n: float  #: the reserve the plan had to keep (``L``, module docstring)
     recovering: bool  #: a recovery candidate was executed (``recover``, module docstring)
     push: bool  #: a held push was executed (``pushes``, module docstring)

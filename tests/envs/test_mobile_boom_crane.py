@@ -233,7 +233,10 @@ def test_bench_env_prints_figures(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["MobileBoomCrane-v0"]["env_steps_per_s"] > 0
     assert data["MobileBoomCrane-v0"]["shielded_env_steps_per_s"] > 0
-    assert data["MobileBoomCrane-v0"]["shield_overhead_of_env_step_without_pushes"] > -1.0  # timed in the same run
+    single = data["MobileBoomCrane-v0"]
+    assert single["shield_overhead_of_env_step_without_pushes"] == pytest.approx(  # timed in the same run
+        single["env_steps_per_s"] / single["shielded_env_steps_per_s_without_pushes"] - 1.0
+    )
     assert main(["bench", "sim", "--shield"]) == 2
 
 
