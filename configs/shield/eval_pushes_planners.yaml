@@ -1,8 +1,9 @@
 # crane-gym shield-eval-all --config configs/shield/eval_pushes_planners.yaml --out-dir results/shield/pushes_planners
 # eval_planners.yaml (the ZV planners without and with the shield, on the seeds of
 # configs/shield/eval.yaml) behind today's shield with its held pushes (on by default):
-# how many of their deliveries the shield keeps, and at what cost in time.
-policies: [zv, zv-half]
+# how many of their deliveries the shield keeps, and at what cost in time. zv only (the
+# recovery goal's planner; zv-half left for the time a session had).
+policies: [zv]
 pendulums: [single, double]
 episodes: 100
 payload_mass: [1.5, 2.5]  # kg, default starts
