@@ -12,7 +12,7 @@ from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
 from crane_gym.params import PENDULUMS
 from crane_gym.tasks import RewardWeights
-from crane_gym.wrappers.shield import DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
 
 RESIDUALS = ("none", *BASELINES)
 
@@ -75,6 +75,9 @@ class TrainConfig:
     store_executed: bool = False
     #: the shield's recovery below the buffer (``SafetyFilter``'s ``recover``; with ``shield``)
     shield_recover: bool = DEFAULT_RECOVER
+    #: the shield's held pushes (``SafetyFilter``'s ``pushes``; with ``shield``): the runs
+    #: trained through the shield before them say false
+    shield_pushes: bool = DEFAULT_PUSHES
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -102,7 +105,7 @@ class TrainConfig:
         as_choice(self.pendulum, "pendulum", PENDULUMS)
         if not isinstance(self.shield, bool):
             raise ConfigError("shield", f"expected true or false, got {self.shield!r}")
-        for name in ("fast", "normalize", "store_executed", "shield_recover"):
+        for name in ("fast", "normalize", "store_executed", "shield_recover", "shield_pushes"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
         if self.store_executed and not self.shield:

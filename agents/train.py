@@ -57,6 +57,7 @@ def env_factory(cfg: TrainConfig):
             cfg.residual_actions,
             cfg.residual_phase,
             cfg.shield_recover,
+            cfg.shield_pushes,
         )
 
     return make
@@ -82,7 +83,7 @@ def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | Non
     if cfg.shield:  # every env's action through the batched shield (issue 13)
         from crane_gym.wrappers import VectorStabilityShield
 
-        envs = VectorStabilityShield(envs, cfg.shield_threshold_n, recover=cfg.shield_recover)
+        envs = VectorStabilityShield(envs, cfg.shield_threshold_n, recover=cfg.shield_recover, pushes=cfg.shield_pushes)
     venv = SB3VecEnvAdapter(envs)
     venv.seed(seed)
     if monitor is not None:

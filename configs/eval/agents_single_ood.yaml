@@ -9,6 +9,6 @@ baselines: [zv]
 pendulums: [single]
 regimes:
   ood: {payload_mass: [2.5, 3.5], crane: configs/crane/lab_long_cable.yaml}
-episodes: 100              # per cell (the time a session had; the goal asks 200)
+episodes: 50               # per cell (the time a session had; the goal asks 200)
 seed: 200000               # the grid's seeds (configs/eval/grid.yaml)
 threshold_n: 20.0

@@ -8,6 +8,7 @@
 pendulum: single
 fast: true
 shield: true
+shield_pushes: false         # trained before the shield's held pushes (ee2a9bd)
 shield_threshold_n: 20.0     # the shield's default buffer
 residual: none
 payload_mass: [0.5, 2.5]     # kg, the env's default range

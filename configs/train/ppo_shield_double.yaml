@@ -8,6 +8,7 @@
 pendulum: double
 fast: true
 shield: true
+shield_pushes: false         # trained before the shield's held pushes (ee2a9bd)
 shield_threshold_n: 20.0     # the shield's default buffer
 store_executed: true
 shield_recover: true         # the default, stated

@@ -81,6 +81,21 @@ def cmd_shield_compare(args: argparse.Namespace) -> None:
     emit(args, result, "\n".join(lines))
 
 
+def cmd_shield_cost(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.shield import cell_time_cost, describe_time_cost, read_cells
+
+    cells = read_cells(args.file, "FILE.json")
+    names = args.cell or list(cells)
+    for name in names:
+        if name not in cells:
+            raise UserError(f"--cell: {args.file} has no cell {name!r}; it has {', '.join(cells)}")
+    result = {name: cell_time_cost(cells[name]) for name in names}
+    lines = [
+        f"{name}: {describe_time_cost(result[name], cells[name]['shielded'].get('threshold_n'))}" for name in names
+    ]
+    emit(args, result, "\n".join(lines))
+
+
 def cmd_shield_calibrate(args: argparse.Namespace) -> None:
     from crane_gym import configio
     from crane_gym.experiments.shield import CalibrationConfig, calibrate
@@ -153,6 +168,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--second", nargs=2, required=True, metavar=("FILE.json", "CELL"))
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_shield_compare)
+
+    p = sub.add_parser(
+        "shield-cost",
+        help="a shield_eval.json's time cost per cell from its records: mean, median, and clear of / close to the buffer",
+    )
+    p.add_argument("file", metavar="FILE.json", help="a shield_eval.json (shield-eval-all)")
+    p.add_argument("--cell", action="append", help="e.g. single/zv (repeatable; default: every cell)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_cost)
 
     p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")
     p.add_argument("--config", default="configs/shield/calibrate.yaml")

@@ -333,7 +333,9 @@ def paired_times(
     first: Sequence[Episode], second: Sequence[Episode], key: Callable[[Episode], Hashable] = by_seed
 ) -> dict[str, Any]:
     """Mean delivery times over the episodes delivered in both batches, paired by ``key``
-    (default: the seed; each of ``second`` meets the ``first`` episode with its key)."""
+    (default: the seed; each of ``second`` meets the ``first`` episode with its key), and
+    the median and 90th percentile of the pairs' differences (second - first): a mean
+    cost carried by a few pairs shows as a median far below it."""
     done = {key(e): e.time_s for e in first if e.outcome == "delivered"}
     pairs = np.array(
         [(done[key(e)], e.time_s) for e in second if e.outcome == "delivered" and key(e) in done], dtype=float
@@ -341,4 +343,10 @@ def paired_times(
     if not len(pairs):
         return {"episodes": 0, "first_mean_time_s": None, "second_mean_time_s": None}
     a, b = pairs.T
-    return {"episodes": len(pairs), "first_mean_time_s": float(a.mean()), "second_mean_time_s": float(b.mean())}
+    return {
+        "episodes": len(pairs),
+        "first_mean_time_s": float(a.mean()),
+        "second_mean_time_s": float(b.mean()),
+        "median_difference_s": float(np.median(b - a)),
+        "p90_difference_s": float(np.percentile(b - a, 90)),
+    }

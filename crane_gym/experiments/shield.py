@@ -110,9 +110,8 @@ def shield_eval(
     pushes: bool = DEFAULT_PUSHES,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
-    ``pushes``: with its recovery, its held pushes): each arm's summary and records, and
-    ``shield_time_cost``, the mean delivery times (first: unshielded) over the seeds
-    delivered by both. With
+    ``pushes``: with its recovery, its held pushes): each arm's summary and records,
+    ``shield_time_cost`` (:func:`time_cost`) and ``kept_deliveries``. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
     process, ``workers`` unused), else in PyBullet."""
     check_policy(policy)
@@ -128,7 +127,7 @@ def shield_eval(
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
     result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes)
-    result["shield_time_cost"] = paired_times(arms["unshielded"], arms["shielded"])
+    result["shield_time_cost"] = time_cost(arms["unshielded"], arms["shielded"], threshold_n)
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)
     return result
 
@@ -150,9 +149,61 @@ def kept_deliveries(
     of, kept, rate = count({e.seed for e in delivered})
     out: dict[str, Any] = {"of": of, "kept": kept, "rate": rate}
     if buffer_n is not None:
-        clear = {e.seed for e in delivered if e.min_reserve_n is not None and e.min_reserve_n >= buffer_n}
-        out["clear_of"], out["clear_kept"], out["clear_rate"] = count(clear)
+        out["clear_of"], out["clear_kept"], out["clear_rate"] = count(_clear(delivered, buffer_n))
     return out
+
+
+def _clear(episodes: Sequence[Episode], buffer_n: float) -> set[int]:
+    """The seeds of ``episodes`` whose simulated reserve never fell below ``buffer_n``."""
+    return {e.seed for e in episodes if e.min_reserve_n is not None and e.min_reserve_n >= buffer_n}
+
+
+def time_cost(
+    unshielded: Sequence[Episode], shielded: Sequence[Episode], buffer_n: float | None = None
+) -> dict[str, Any]:
+    """What the shield costs in delivery time: :func:`~crane_gym.experiments.rollout.paired_times`
+    of the two arms (first: unshielded) over the seeds both deliver; with ``buffer_n`` also
+    ``clear``, over those whose unshielded run stayed clear of the buffer (as in
+    :func:`kept_deliveries`), and ``close``, over the others, which passed closer to tipping
+    than the shield is asked to stay: a shield that steps in only where the crane comes
+    close costs its time there."""
+    out = paired_times(unshielded, shielded)
+    if buffer_n is not None:
+        clear = _clear(unshielded, buffer_n)
+        out["clear"] = paired_times([e for e in unshielded if e.seed in clear], shielded)
+        out["close"] = paired_times([e for e in unshielded if e.seed not in clear], shielded)
+    return out
+
+
+def cell_time_cost(cell: dict[str, Any]) -> dict[str, Any]:
+    """:func:`time_cost` of a ``shield_eval.json`` cell from its records, at the buffer
+    its shielded arm ran with."""
+    return time_cost(_records(cell, "unshielded"), _records(cell, "shielded"), cell["shielded"].get("threshold_n"))
+
+
+def describe_time_cost(cost: dict[str, Any], buffer_n: float | None) -> str:
+    """One line of :func:`time_cost`: the extra time per delivery kept, its median and 90th
+    percentile, and split by the buffer."""
+    if not cost["episodes"]:
+        return "no seed delivered in both arms"
+
+    def extra(c: dict[str, Any]) -> float:
+        return c["second_mean_time_s"] - c["first_mean_time_s"]
+
+    total = extra(cost) * cost["episodes"]
+    line = (
+        f"{cost['episodes']} delivered in both arms: {cost['first_mean_time_s']:.2f} -> "
+        f"{cost['second_mean_time_s']:.2f} s ({extra(cost):+.2f} s each; median {cost['median_difference_s']:+.2f}, "
+        f"90th percentile {cost['p90_difference_s']:+.2f})"
+    )
+    if "clear" in cost:
+        parts = []
+        for name, what in (("clear", f"clear of the {buffer_n:g} N buffer unshielded"), ("close", "closer")):
+            c = cost[name]
+            share = f", {100 * extra(c) * c['episodes'] / total:.0f}% of the extra time" if total > 0 else ""
+            parts.append(f"{what}: {c['episodes']}" + (f", {extra(c):+.2f} s each{share}" if c["episodes"] else ""))
+        line += "; " + "; ".join(parts)
+    return line
 
 
 # ---------------------------------------------------------------------- configs
@@ -338,8 +389,9 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
         "",
         "| cell | tip-overs unshielded | tip-overs shielded | delivered unshielded | delivered shielded "
         "| unshielded deliveries kept | of those clear of the buffer | interventions / step | infeasible / step "
-        "| longest infeasible [s] | lowest margin shielded [deg] | time both delivered [s] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| longest infeasible [s] | lowest margin shielded [deg] | time both delivered [s] "
+        "| extra time: median; clear / close of the buffer [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, r in cells.items():
         u, s, both, kept = r["unshielded"], r["shielded"], r["shield_time_cost"], r["kept_deliveries"]
@@ -357,7 +409,7 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
         rows.append(
             f"| {name} | {u['buckings']}/{u['episodes']} | {s['buckings']}/{s['episodes']} | {u['successes']} "
             f"| {s['successes']} | {rate} | {clear} | {s['interventions_per_step']:.2f} | {s['infeasible_per_step']:.3f} "
-            f"| {s['longest_infeasible_s']:.2f} | {s['min_margin_deg']['min']:.1f} | {time} |"
+            f"| {s['longest_infeasible_s']:.2f} | {s['min_margin_deg']['min']:.1f} | {time} | {_extra(both)} |"
         )
     if any("against" in cell for cell in cells.values()):
         rows += [
@@ -379,6 +431,18 @@ def evaluate_all(cfg: EvalConfig, out_dir: Path, command: str, workers: int = 2,
     write_text(out_dir / "shield_eval.md", "\n".join(rows) + "\n")
     _plot(cells, out_dir / "shield_eval.png", command)
     return [out_dir / "shield_eval.json", out_dir / "shield_eval.md", out_dir / "shield_eval.png"]
+
+
+def _extra(cost: dict[str, Any]) -> str:
+    """The table's extra-time cell of a :func:`time_cost`: the median difference, and the
+    mean differences over the seeds clear of the buffer and close to it (their counts)."""
+    if not cost["episodes"]:
+        return "-"
+
+    def mean(c: dict[str, Any]) -> str:
+        return f"{c['second_mean_time_s'] - c['first_mean_time_s']:+.2f} ({c['episodes']})" if c["episodes"] else "-"
+
+    return f"{cost['median_difference_s']:+.2f}; {mean(cost['clear'])} / {mean(cost['close'])}"
 
 
 def read_cells(path: str | Path, field: str) -> dict[str, Any]:

@@ -48,6 +48,7 @@ def test_committed_train_configs_load(path):
         ({"store_executed": True}, "store_executed"),
         ({"shield": True, "store_executed": "yes"}, "store_executed"),
         ({"shield": True, "shield_recover": "on"}, "shield_recover"),
+        ({"shield": True, "shield_pushes": 1}, "shield_pushes"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -418,6 +419,8 @@ def test_full_action_training_through_the_batched_shield(tmp_path):
     assert isinstance(infos[0]["shield"]["intervened"], bool) and infos[0]["shield"]["executed"].shape == (4,)
     assert venv.venv.venv.shield.recover  # the default
     assert not train.make_venv(cfg.replace(shield_recover=False), 2, 0).venv.venv.shield.recover
+    assert venv.venv.venv.shield.pushes  # the default
+    assert not train.make_venv(cfg.replace(shield_pushes=False), 2, 0).venv.venv.shield.pushes
 
 
 def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):

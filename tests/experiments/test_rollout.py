@@ -68,10 +68,26 @@ def test_outcome_agreement_pairs_by_key():
 def test_paired_times_match_by_key():
     off = [ep(0, "delivered", 10.0), ep(1, "delivered", 12.0), ep(2, "bucking"), ep(0, "delivered", 20.0, model=1)]
     on = [ep(0, "delivered", 11.0), ep(1, "time_limit"), ep(2, "delivered", 9.0), ep(0, "delivered", 23.0, model=1)]
-    assert paired_times(off[:3], on[:3]) == {"episodes": 1, "first_mean_time_s": 10.0, "second_mean_time_s": 11.0}
+    assert paired_times(off[:3], on[:3]) == {
+        "episodes": 1,
+        "first_mean_time_s": 10.0,
+        "second_mean_time_s": 11.0,
+        "median_difference_s": 1.0,
+        "p90_difference_s": 1.0,
+    }
     both = paired_times(off, on, by_model_and_seed)
     assert both["episodes"] == 2 and both["first_mean_time_s"] == 15.0 and both["second_mean_time_s"] == 17.0
+    assert both["median_difference_s"] == 2.0 and both["p90_difference_s"] == pytest.approx(2.8)  # of +1 and +3
     assert paired_times(off[2:3], on)["first_mean_time_s"] is None
+
+
+def test_paired_time_differences_show_a_cost_carried_by_few_pairs():
+    """Nine pairs as fast as before and one 10 s slower: mean cost 1 s, median 0."""
+    off = [ep(k, "delivered", 5.0) for k in range(10)]
+    on = [ep(k, "delivered", 15.0 if k == 3 else 5.0) for k in range(10)]
+    got = paired_times(off, on)
+    assert got["second_mean_time_s"] - got["first_mean_time_s"] == pytest.approx(1.0)
+    assert got["median_difference_s"] == 0.0 and got["p90_difference_s"] == pytest.approx(1.0)
 
 
 def _square(x: int) -> int:
@@ -121,6 +137,31 @@ def test_kept_deliveries_clear_of_the_buffer():
     assert kept_deliveries(off, on) == {"of": 3, "kept": 1, "rate": 1 / 3}
     clear = kept_deliveries(off, on, 20.0)
     assert (clear["clear_of"], clear["clear_kept"], clear["clear_rate"]) == (2, 1, 0.5)
+
+
+def test_time_cost_tells_the_seeds_close_to_the_buffer_from_the_clear_ones():
+    """The shield's extra time over the seeds both arms deliver, split by whether the
+    unshielded run stayed clear of the buffer: here +1 s where it did, +9 s where not."""
+    from crane_gym.experiments.shield import describe_time_cost, time_cost
+
+    def at(seed, outcome, time_s, reserve):
+        return Episode(seed, outcome, 240, time_s, 1.0, 5.0, 1.0, min_reserve_n=reserve)
+
+    off = [at(0, "delivered", 5.0, 30.0), at(1, "delivered", 5.0, 25.0), at(2, "delivered", 6.0, 4.0)]
+    off.append(at(3, "delivered", 6.0, 30.0))
+    on = [at(0, "delivered", 6.0, 30.0), at(1, "delivered", 6.0, 25.0), at(2, "delivered", 15.0, 20.0)]
+    on.append(at(3, "time_limit", 30.0, 29.0))  # not delivered shielded: not paired
+    got = time_cost(off, on, 20.0)
+    assert got["episodes"] == 3 and got["second_mean_time_s"] - got["first_mean_time_s"] == pytest.approx(11 / 3)
+    assert got["median_difference_s"] == 1.0
+    clear, close = got["clear"], got["close"]
+    assert (clear["episodes"], clear["first_mean_time_s"], clear["second_mean_time_s"]) == (2, 5.0, 6.0)
+    assert (close["episodes"], close["first_mean_time_s"], close["second_mean_time_s"]) == (1, 6.0, 15.0)
+    line = describe_time_cost(got, 20.0)
+    assert "clear of the 20 N buffer unshielded: 2, +1.00 s each, 18% of the extra time" in line
+    assert "closer: 1, +9.00 s each, 82% of the extra time" in line
+    assert "clear" not in time_cost(off, on)
+    assert describe_time_cost(time_cost(off[:1], on[3:]), 20.0) == "no seed delivered in both arms"
 
 
 def _dies_on_three(x: int) -> int:

@@ -337,6 +337,14 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
     assert len(err.strip().splitlines()) == 1 and "--second" in err and "single/random" in err
     assert main([*argv, "--second", str(tmp_path / "missing.json"), "single/zv"]) == 2
     assert "--second" in capsys.readouterr().err
+    # shield-cost: the cell's time cost recomputed from its records; a missing cell, one line
+    assert main(["shield-cost", str(tmp_path / "b.json"), "--json"]) == 0
+    cost = json.loads(capsys.readouterr().out)["single/random"]
+    assert cost["episodes"] == 1 and cost["median_difference_s"] == 0.0  # seed 9: 10 s in both arms
+    assert cost["clear"]["episodes"] + cost["close"]["episodes"] == 1
+    assert main(["shield-cost", str(tmp_path / "b.json"), "--cell", "single/zv"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "--cell" in err and "single/random" in err
     assert main([*screen, "0"]) == 2 and "--fast-envs" in capsys.readouterr().err
 
 

@@ -1,0 +1,11 @@
+# crane-gym shield-eval-all --config configs/shield/eval_pushes_rest_b.yaml --out-dir results/shield/pushes_rest_b
+# The single-pendulum stress cells of eval.yaml (random, aggressive, bang-coast-bang at
+# full limits) on its seeds 100150-100199 (swing_rest/'s, there before the pushes) behind
+# today's shield with its held pushes (on by default); eval_pushes_rest_a.yaml and
+# eval_pushes_rest_b.yaml split swing_rest/'s 100 seeds in two runs of 50.
+policies: [random, aggressive, bang-coast-bang]
+pendulums: [single]
+episodes: 50            # per cell and arm
+payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
+seed: 100150            # eval.yaml's seeds 100150..100199
+threshold_n: 20.0       # the default buffer
