@@ -353,7 +353,7 @@ class Prediction(NamedTuple):
     margin: np.ndarray  #: worst force-angle margin [rad]
     first: np.ndarray  #: the reserve at the step's first instant [N]
     swing: np.ndarray  #: widest free swing of the states sampled [rad] (``_amplitude``)
-    settled: np.ndarray  #: R_rest of the pose where the backup stops the crane [N] (NaN: first only)
+    settled: np.ndarray  #: R_rest of the pose where the backup stops the crane [N]
 
 
 @dataclass(frozen=True)
@@ -618,17 +618,15 @@ class SafetyFilter:
         braking: np.ndarray,
         stop: float | None = None,
         ring: float | None = None,
-        first_only: bool = False,
         hold: np.ndarray | None = None,
     ) -> Prediction:
         """The :class:`Prediction` of each row of ``s`` under its action ``cmd`` (R, 4) [SI]
         and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
-        ``first_only``: only the first instant is wanted (the rollout cut short);
         ``hold`` (R,) [s]: the switch time (``_rollout``).
         The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
         by crane."""
         p = self.params
-        ring = 0.0 if first_only else (self._ring(s) if ring is None else ring)
+        ring = self._ring(s) if ring is None else ring
         drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold)
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
@@ -656,15 +654,12 @@ class SafetyFilter:
         line = np.hypot(phi.sum(axis=0), theta.sum(axis=0)) if p.is_double else np.hypot(phi[0], theta[0])
         widest = np.maximum(line, np.hypot(phi[0], theta[0])).max(axis=0)
         beyond = np.flatnonzero(widest > SWING_MAX[p.pendulum])
-        if beyond.size and not first_only:
+        if beyond.size:
             amplitude = np.arccos(np.clip(1.0 - 0.5 * widest[beyond] ** 2, -1.0, 1.0))  # 1 - cos A = A_lin^2 / 2
             rows = _columns((nominal, mass, (cart, boom), tip), beyond, len(mass))
             reserve[beyond] = self._cone_reserves(*rows, amplitude)
-        if first_only:
-            settled = np.full_like(first, np.nan)
-        else:
-            end = configuration(p, drive.alpha[-1], drive.beta[-1], xp=np)  # at rest: the backup's end
-            settled = np.min(self.model.holding_loads(end, mass), axis=0)
+        end = configuration(p, drive.alpha[-1], drive.beta[-1], xp=np)  # at rest: the backup's end
+        settled = np.min(self.model.holding_loads(end, mass), axis=0)
         return Prediction(reserve, margin, first, widest_free, settled)
 
     def predict(self, s: CraneState, mass: float, action: Any) -> tuple[Any, Any]:
@@ -750,13 +745,16 @@ class SafetyFilter:
         at_rest = self.reserve_at_rest(s)
         allowed = self.step_limit(s, at_rest)
         smooth = self._smooth(s, proposed[:, None], hold, allowed)  # (N, 1, backups)
-        # the proposal's plans where smooth, over the horizon of the proposal's and the held action's
+        # the proposal's plans where smooth, over the horizon of the proposal's and the held
+        # action's, and the held action under the first backup, for its first instant
         mask = np.concatenate([smooth, np.zeros_like(smooth)], axis=1)
+        mask[:, 1, 0] = True
         pred = self._predict(s, np.stack([proposed, hold], axis=1), mask)
         reserve, margin = pred.reserve, pred.margin
         # the unmodelled excursion: the model's reserve now (the held accelerations' first
-        # instant) above the measured one, remembered with EXCURSION_MEMORY_S
-        excursion = np.nan_to_num(np.maximum(self._reserve_now(s, hold) - s.measured_reserve, 0.0))
+        # instant, which depends on neither backup nor horizon) above the measured one,
+        # remembered with EXCURSION_MEMORY_S
+        excursion = np.nan_to_num(np.maximum(pred.first[:, 1, 0] - s.measured_reserve, 0.0))
         self._excursion = np.maximum(excursion, self._excursion * math.exp(-self.dt / EXCURSION_MEMORY_S))
         level = self.levels(s, at_rest) + self._excursion
         room, keep = self.swing_room(s), np.minimum(at_rest, self.threshold_n) - SETTLED_SLACK_N
@@ -841,12 +839,6 @@ class SafetyFilter:
             for full, x in zip(out, part, strict=True):
                 full[sel] = x
         return Prediction(*(x.reshape(n, c, k) for x in out))
-
-    def _reserve_now(self, s: ShieldState, action: np.ndarray) -> np.ndarray:
-        """The reserve (N,) at the first instant of a step of ``action`` (N, 4), normalized
-        (``_predict_rows``' first sample, which depends on neither backup nor horizon)."""
-        braking = np.full(s.n, _FRACTIONS[0])
-        return self._predict_rows(s, action * self.scale, braking, 0.0, 0.0, first_only=True).first
 
     @staticmethod
     def _barriers(pred: Prediction, level: np.ndarray, room: np.ndarray, keep: np.ndarray) -> np.ndarray:
@@ -1014,14 +1006,13 @@ class SafetyFilter:
     def rest_gradient(self, s: ShieldState) -> np.ndarray:
         """(N, 2): the gradient of R_rest (``reserve_at_rest``) [N/rad] in slew beta and
         luff alpha, by central differences of ``RECOVERY_STEP_RAD``."""
-        h = RECOVERY_STEP_RAD
-        out = []
-        for name in ("beta", "alpha"):
-            x = getattr(s, name)
-            up = self.reserve_at_rest(replace(s, **{name: x + h}))
-            down = self.reserve_at_rest(replace(s, **{name: x - h}))
-            out.append((up - down) / (2.0 * h))
-        return np.stack(out, axis=-1)
+        h, n = RECOVERY_STEP_RAD, s.n
+        # the four poses of every crane in one batch: beta + h, beta - h, alpha + h, alpha - h
+        shift = np.repeat(np.array([[h, 0.0], [-h, 0.0], [0.0, h], [0.0, -h]]), n, axis=0)
+        poses = s.take(np.tile(np.arange(n), 4))
+        poses = replace(poses, beta=poses.beta + shift[:, 0], alpha=poses.alpha + shift[:, 1])
+        up_beta, down_beta, up_alpha, down_alpha = self.reserve_at_rest(poses).reshape(4, n)
+        return np.stack([(up_beta - down_beta) / (2.0 * h), (up_alpha - down_alpha) / (2.0 * h)], axis=-1)
 
     def _recovery_candidates(self, s: ShieldState, hold: np.ndarray, allowed: np.ndarray) -> list[np.ndarray]:
         """Per ``RECOVERY_RATES`` fraction c and ``RECOVERY_STEPS`` fraction k, (N, 4): the
