@@ -52,7 +52,9 @@ def cmd_shield_eval_all(args: argparse.Namespace) -> None:
     if args.fast_envs is not None:  # the config's cells and seeds, screened on the fast env
         cfg = dataclasses.replace(cfg, fast_envs=at_least(args.fast_envs, "--fast-envs"))
         command += f" --fast-envs {args.fast_envs}"
-    for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers):
+    cache = Path("runs") / "shield_cache" / Path(args.config).stem if args.cache is None else args.cache
+    cache = None if str(cache) == "none" else Path(cache)
+    for path in evaluate_all(cfg, Path(args.out_dir), command, args.workers, cache=cache):
         print(f"wrote {path}")
 
 
@@ -158,6 +160,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=int,
         metavar="N",
         help="screen the config's cells and seeds on the fast env (reduced model), N envs at a time",
+    )
+    p.add_argument(
+        "--cache",
+        help="each finished cell is saved here and reused by a later run of the same cell, seeds and shield "
+        "(default runs/shield_cache/<config name>; 'none': no cache)",
     )
     p.set_defaults(func=cmd_shield_eval_all)
 

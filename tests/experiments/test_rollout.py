@@ -193,6 +193,49 @@ def test_a_dead_worker_leaves_no_results_file(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_shield_eval_all_resumes_from_its_cache(tmp_path, monkeypatch):
+    """Each finished cell of shield-eval-all is saved in its cache and reused by a later
+    run of the same cell on the same seeds and shield, so a run cut off in its second
+    cell resumes there with the same files as a run in one go; other seeds run again,
+    and a cell from another commit is named in the table."""
+    import json
+
+    from crane_gym.experiments import shield
+
+    ran, dead = [], {"zv"}
+
+    def episode(job):
+        if job.policy in dead:
+            raise KeyboardInterrupt  # as a run cut off in this cell
+        ran.append((job.policy, job.seed, job.threshold_n))
+        return Episode(job.seed, "delivered", 240, 10.0 + job.seed + (job.threshold_n is not None), 1.0, 5.0, 1.0)
+
+    monkeypatch.setattr(shield, "run_episode", episode)
+    cfg = shield.EvalConfig(policies=("random", "zv"), pendulums=("single",), episodes=2, seed=0)
+    cache = tmp_path / "cache"
+    with pytest.raises(KeyboardInterrupt):
+        shield.evaluate_all(cfg, tmp_path / "a", "test", workers=1, progress=False, cache=cache)
+    assert len(ran) == 4 and not (tmp_path / "a").exists()
+    dead.clear()
+    ran.clear()
+    shield.evaluate_all(cfg, tmp_path / "a", "test", workers=1, progress=False, cache=cache)
+    assert sorted({p for p, _, _ in ran}) == ["zv"] and len(ran) == 4  # random came from the cache
+    shield.evaluate_all(cfg, tmp_path / "b", "test", workers=1, progress=False)
+    for name in ("shield_eval.json", "shield_eval.md"):
+        assert (tmp_path / "a" / name).read_text() == (tmp_path / "b" / name).read_text()
+    ran.clear()
+    other = shield.EvalConfig(policies=("random",), pendulums=("single",), episodes=2, seed=5)
+    shield.evaluate_all(other, tmp_path / "c", "test", workers=1, progress=False, cache=cache)
+    assert [s for _, s, _ in ran] == [5, 6, 5, 6]
+    (saved,) = cache.glob("single_zv_*.json")
+    saved.write_text(saved.read_text().replace(json.loads(saved.read_text())["commit"], "0123abc"))
+    ran.clear()
+    shield.evaluate_all(cfg, tmp_path / "d", "test", workers=1, progress=False, cache=cache)
+    assert ran == []
+    assert json.loads((tmp_path / "d" / "shield_eval.json").read_text())["cell_commits"]["single/zv"] == "0123abc"
+    assert "Cell single/zv ran at `0123abc` (from the cache)." in (tmp_path / "d" / "shield_eval.md").read_text()
+
+
 @pytest.mark.parametrize("shielded", [False, True])
 def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
     """An episode of the vector loop depends on its seed alone: 5 seeds played 2 envs at a
