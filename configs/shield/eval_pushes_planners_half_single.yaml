@@ -1,0 +1,10 @@
+# crane-gym shield-eval-all --config configs/shield/eval_pushes_planners_half_single.yaml --out-dir results/shield/pushes_planners_half_single
+# eval_planners.yaml's zv-half (single pendulum) on the seeds of configs/shield/eval.yaml
+# behind today's shield with its held pushes (on by default): how many of its
+# deliveries the shield keeps, and at what cost in time (zv: eval_pushes_planners_single.yaml).
+policies: [zv-half]
+pendulums: [single]
+episodes: 100
+payload_mass: [1.5, 2.5]  # kg, default starts
+seed: 100000
+threshold_n: 20.0
