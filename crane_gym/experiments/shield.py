@@ -372,11 +372,12 @@ def evaluate_all(
     cache: Path | None = None,
 ) -> list[Path]:
     """Every cell of ``cfg`` with and without the shield: ``shield_eval.json``,
-    ``shield_eval.md`` (the table) and ``shield_eval.png`` in ``out_dir``. With
-    ``cache``, each finished cell is saved there (``<cell>_<hash of its key>.json``, with
-    its key, :func:`_cell_key`, and the commit it ran at) and reused by a later call whose cell has the same key, so an
-    interrupted run resumes; the JSON's ``cell_commits`` and the table's header say
-    where a cell ran at another commit."""
+    ``shield_eval.md`` (the table) and ``shield_eval.png`` in ``out_dir``, recording the
+    commit at the start. With ``cache``, each finished cell is saved there
+    (``<cell>_<hash of its key>.json``, with its key, :func:`_cell_key`, and the commit
+    it ran at) and reused by a later call whose cell has the same key, so an interrupted
+    run resumes; the JSON's ``cell_commits`` and the table's header say where a cell ran
+    at another commit."""
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
     here = git_commit()
     cells, commits = {}, {}
