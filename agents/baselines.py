@@ -332,11 +332,16 @@ class PointAndDrive:
         return p.l1 * upper + p.l2 * lower, p.l1 * upper_rate + p.l2 * lower_rate
 
     def _settle(self, o: dict[str, float]) -> np.ndarray:
+        """The settle law (module docstring, step 3): u = c l (phi', theta') + k_p e_tip -
+        k_v v_tip, the swing damped through the upper segment's rates. (Damping the
+        payload's offset rate l1 phi1' + l2 (phi1' + phi2') instead destabilizes the double
+        pendulum's modes, [4.1]-[4.2]: ``tests/agents/test_agents.py``.)"""
         p, lim, g = self.p, self.lim, self.gains
         offset, offset_rate = self._offset(o)
         error = TARGET_SCALE * np.array([o["target_x"], o["target_y"]])
         v_payload = PAYLOAD_VELOCITY_SCALE * np.array([o["payload_vx"], o["payload_vy"]])
-        u = g.damping * offset_rate + g.k_p * (error + offset) - g.k_v * (v_payload - offset_rate)
+        swing_rate = p.l * np.array([o["phi_rate"], o["theta_rate"]])
+        u = g.damping * swing_rate + g.k_p * (error + offset) - g.k_v * (v_payload - offset_rate)
         beta, alpha = math.atan2(o["sin_slew"], o["cos_slew"]), o["luff"]
         radial, tangential = u[1] * math.sin(beta), u[1] * math.cos(beta)
         slew = tangential / max(self._radius(alpha), 0.1) / lim.slew_accel

@@ -59,6 +59,56 @@ def test_bad_train_configs_name_the_field(tmp_path, data, field):
     assert err.value.field == field
 
 
+@pytest.mark.parametrize("payload_mass", [0.5, 1.5, 2.5, 3.5])
+def test_settle_phase_damps_both_modes_of_the_double_pendulum(payload_mass):
+    """The baselines' settle law, linearized along the cart's x axis (boom forward) and
+    closed around the linear double pendulum [4.1]-[4.2] with the base's acceleration M
+    held over each control step: every eigenvalue of the step's transition matrix lies
+    inside the unit circle, for payloads across the env's range and beyond (damping the
+    payload's offset rate instead, as before, left one mode growing)."""
+    import gymnasium
+
+    from crane_gym.envs.common import PAYLOAD_VELOCITY_SCALE, TARGET_SCALE
+
+    env = gymnasium.make("MobileBoomCraneFast-v0", pendulum="double")
+    base = env.unwrapped
+    policy = make_baseline("zv", env)
+    p, lim, dt = base.params, base.limits, base.dt
+    l1, l2, m1, g = p.l1, p.l2, p.m1, p.g
+
+    def accel(s):
+        """M [m/s^2] of the settle law at state s = (tip x - target x, tip speed, phi1,
+        phi2, phi1', phi2') (phi2 relative to the upper segment, as observed)."""
+        x, v, a1, a2, r1, r2 = s
+        offset, offset_rate = l1 * a1 + l2 * (a1 + a2), l1 * r1 + l2 * (r1 + r2)
+        o = dict.fromkeys(base.observation_names, 0.0)
+        o.update(cos_slew=1.0, luff=0.6, payload_mass=payload_mass / base.payload_mass_range[1])
+        o.update(phi=a1, phi2=a2, phi_rate=r1, phi2_rate=r2)
+        o.update(target_x=-(x + offset) / TARGET_SCALE, payload_vx=(v + offset_rate) / PAYLOAD_VELOCITY_SCALE)
+        return float(policy._settle(o)[0]) * lim.accel
+
+    eps = 1e-4
+    gain = np.array([(accel(eps * e) - accel(-eps * e)) / (2 * eps) for e in np.eye(6)])
+    mu = payload_mass / m1
+    k = np.array([[g / l1, -(g / l1) * mu], [-g / l1, g / l2 + (g / l1) * mu + (g / l2) * mu]])
+
+    def derivative(s, m):
+        angles = -k @ s[2:4] + np.array([-m / l1, m / l1])  # [4.1]-[4.2]
+        return np.array([s[1], m, s[4], s[5], *angles])
+
+    def control_step(s):
+        m, h = float(gain @ s), dt / 50
+        for _ in range(50):  # RK4, M held over the step
+            k1 = derivative(s, m)
+            k2 = derivative(s + h / 2 * k1, m)
+            k3 = derivative(s + h / 2 * k2, m)
+            s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + derivative(s + h * k3, m))
+        return s
+
+    transition = np.column_stack([control_step(e) for e in np.eye(6)])
+    assert np.abs(np.linalg.eigvals(transition)).max() < 0.995
+
+
 def test_residual_with_zero_action_runs_the_baseline():
     env = make_env("single", None, "zv", 0.5)
     reference = make_env("single", None, None, 1.0)
