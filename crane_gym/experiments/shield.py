@@ -379,7 +379,7 @@ def evaluate_all(
     run resumes; the JSON's ``cell_commits`` and the table's header say where a cell ran
     at another commit."""
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
-    here = git_commit()
+    commit = git_commit()
     cells, commits = {}, {}
     if cache is not None:
         cache.mkdir(parents=True, exist_ok=True)
@@ -391,7 +391,7 @@ def evaluate_all(
         if saved is not None and saved.is_file():
             data = json.loads(saved.read_text())
             if data.get("key") == key:
-                cells[name], commits[name] = data["cell"], data.get("commit", "unknown")
+                cells[name], commits[name] = data["cell"], data["commit"]
                 continue
         cells[name] = shield_eval(
             pend,
@@ -406,9 +406,9 @@ def evaluate_all(
             cfg.fast_envs,
             cfg.pushes,
         )
-        commits[name] = here
+        commits[name] = commit
         if saved is not None:
-            cell = {"key": key, "commit": here, "cell": cells[name]}
+            cell = {"key": key, "commit": commit, "cell": cells[name]}
             write_text(saved, json.dumps(cell) + "\n")
             cells[name] = json.loads(json.dumps(cells[name]))  # the same whether it ran or was read back
     others = cfg.other_cells()
@@ -416,7 +416,6 @@ def evaluate_all(
         if name in others:
             cell["against"] = {arm: _agreement(others[name], cell, arm) for arm in ("unshielded", "shielded")}
     out_dir.mkdir(parents=True, exist_ok=True)
-    commit = here
     data: dict[str, Any] = {"command": command, "commit": commit, "config": asdict(cfg), "cells": cells}
     elsewhere = {name: c for name, c in commits.items() if c != commit}
     if elsewhere:
