@@ -6,6 +6,9 @@
 # can run in two processes, and a last call without it writes everything.
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
+  # the best agents, trained without the shield: fine-tuned with the exploration re-opened
+  # (double: and a longer horizon, gamma 0.995); results/models/README.md says how
+  PPO fine-tuned: [results/models/ppo_explore/seed0, results/models/ppo_double_horizon_more/seed0]
 baselines: [bang-coast-bang, zv, zv-half, zvd]
 pendulums: [single, double]
 regimes:
