@@ -84,16 +84,24 @@ def cmd_shield_compare(args: argparse.Namespace) -> None:
 
 
 def cmd_shield_cost(args: argparse.Namespace) -> None:
-    from crane_gym.experiments.shield import cell_time_cost, describe_time_cost, read_cells
+    from crane_gym.experiments.shield import (
+        cell_refusals,
+        cell_time_cost,
+        describe_refusals,
+        describe_time_cost,
+        read_cells,
+    )
 
     cells = read_cells(args.file, "FILE.json")
     names = args.cell or list(cells)
     for name in names:
         if name not in cells:
             raise UserError(f"--cell: {args.file} has no cell {name!r}; it has {', '.join(cells)}")
-    result = {name: cell_time_cost(cells[name]) for name in names}
+    result = {name: {**cell_time_cost(cells[name]), "refusals_per_step": cell_refusals(cells[name])} for name in names}
     lines = [
-        f"{name}: {describe_time_cost(result[name], cells[name]['shielded'].get('threshold_n'))}" for name in names
+        f"{name}: {describe_time_cost(result[name], cells[name]['shielded'].get('threshold_n'))}; "
+        f"{describe_refusals(result[name]['refusals_per_step'])}"
+        for name in names
     ]
     emit(args, result, "\n".join(lines))
 
@@ -178,7 +186,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser(
         "shield-cost",
-        help="a shield_eval.json's time cost per cell from its records: mean, median, and clear of / close to the buffer",
+        help="where a shield_eval.json's shield acts and what it costs, per cell from its records: the time cost "
+        "(mean, median; clear of / close to the buffer), the unshielded episodes below the buffer, why it refused",
     )
     p.add_argument("file", metavar="FILE.json", help="a shield_eval.json (shield-eval-all)")
     p.add_argument("--cell", action="append", help="e.g. single/zv (repeatable; default: every cell)")

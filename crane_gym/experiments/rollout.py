@@ -18,7 +18,7 @@ from collections import Counter
 from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 from multiprocessing import get_context
 from typing import Any, Literal, TypeVar, get_args
 
@@ -58,6 +58,9 @@ class Episode:
     #: the payload's horizontal distance to the target when the episode ended [m]
     #: (``info["distance"]``; a time limit far from it: the policy stopped short)
     final_distance_m: float | None = None
+    #: per check of ``wrappers.shield.REFUSALS``, the steps at which the shield refused
+    #: the proposal on it (``info["shield"]["refused"]``; empty unshielded)
+    refusals: dict[str, int] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.outcome not in OUTCOMES:
@@ -98,6 +101,7 @@ def play(
         frames.append(env.render())
     steps = interventions = infeasible = run = longest = 0
     ret, lowest, done = 0.0, info["margin_deg"], False
+    refusals: Counter[str] = Counter()
     least = _reserve(info)
     while not done and (max_steps is None or steps < max_steps):
         obs, reward, terminated, truncated, info = env.step(policy(obs))
@@ -113,6 +117,7 @@ def play(
             infeasible += bool(info["shield"]["infeasible"])
             run = run + 1 if info["shield"]["infeasible"] else 0
             longest = max(longest, run)
+            _count_refusals(refusals, info["shield"].get("refused", ""))
         done = terminated or truncated
     return Episode(
         seed=seed,
@@ -128,7 +133,14 @@ def play(
         model=model,
         min_reserve_n=least,
         final_distance_m=float(info["distance"]) if "distance" in info else None,
+        refusals=dict(sorted(refusals.items())),
     )
+
+
+def _count_refusals(counts: Counter[str], refused: str) -> None:
+    """Add one step's ``info["shield"]["refused"]`` ("level+swing", "" where it passed)."""
+    if refused:
+        counts.update(refused.split("+"))
 
 
 def play_vector(
@@ -161,6 +173,7 @@ def play_vector(
     lowest = np.asarray(info["margin_deg"], dtype=float).copy()
     least = _least_reserves(info)
     mass = np.asarray(info["payload_mass"], dtype=float).copy()
+    refusals: list[Counter[str]] = [Counter() for _ in range(n)]
     done: dict[int, Episode] = {}
     with tqdm(total=len(seeds), desc=desc, unit="episode", disable=not progress, leave=False) as bar:
         while active.any():
@@ -175,6 +188,8 @@ def play_vector(
                 infeasible += flag
                 run = np.where(flag, run + 1, 0)
                 longest = np.maximum(longest, run)
+                for i, refused in enumerate(info["shield"].get("refused", ())):
+                    _count_refusals(refusals[i], refused)
             ended = np.asarray(terminated) | np.asarray(truncated)
             if not ended.any():
                 continue
@@ -192,6 +207,7 @@ def play_vector(
                     longest_infeasible=int(longest[i]),
                     min_reserve_n=float(least[i]),
                     final_distance_m=float(info["distance"][i]),
+                    refusals=dict(sorted(refusals[i].items())),
                 )
                 bar.update()
                 if queue:
@@ -207,6 +223,8 @@ def play_vector(
             mass[ended] = np.asarray(info["payload_mass"], dtype=float)[ended]
             for x in (steps, interventions, infeasible, run, longest, ret):
                 x[ended] = 0
+            for i in np.flatnonzero(ended):
+                refusals[i] = Counter()
     return [done[s] for s in seeds]
 
 
@@ -276,8 +294,10 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
     wheel lifts), mean return, the lowest margin
     (min, 5th percentile, median over the episodes) and the shield's interventions and
     infeasible steps per step (0 unshielded), the longest run of infeasible steps in
-    any one episode [s], and the median distance to the target [m] at which the time-limit
-    episodes ended (None: none, or not recorded)."""
+    any one episode [s], the median distance to the target [m] at which the time-limit
+    episodes ended (None: none, or not recorded), and per check the steps at which the
+    shield refused the proposal on it, per step (``refusals_per_step``; empty
+    unshielded or where the records predate it)."""
     n = len(episodes)
     times = [e.time_s for e in episodes if e.outcome == "delivered"]
     buckings = sum(e.outcome == "bucking" for e in episodes)
@@ -305,6 +325,9 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
         "infeasible_per_step": sum(e.infeasible for e in episodes) / steps,
         "longest_infeasible_s": max((e.longest_infeasible * e.time_s / max(e.steps, 1) for e in episodes), default=0.0),
         "time_limit_distance_m": float(np.median(short)) if short else None,
+        "refusals_per_step": {
+            k: v / steps for k, v in sorted(sum((Counter(e.refusals) for e in episodes), Counter()).items())
+        },
     }
 
 

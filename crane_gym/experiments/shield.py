@@ -168,12 +168,19 @@ def time_cost(
     ``clear``, over those whose unshielded run stayed clear of the buffer (as in
     :func:`kept_deliveries`), and ``close``, over the others, which passed closer to tipping
     than the shield is asked to stay: a shield that steps in only where the crane comes
-    close costs its time there."""
+    close costs its time there. With ``buffer_n``, ``within_buffer`` counts, over every
+    unshielded episode (delivered or not), those whose simulated reserve fell below the
+    buffer and those that bucked: the episodes where the shield has to act at all."""
     out = paired_times(unshielded, shielded)
     if buffer_n is not None:
         clear = _clear(unshielded, buffer_n)
         out["clear"] = paired_times([e for e in unshielded if e.seed in clear], shielded)
         out["close"] = paired_times([e for e in unshielded if e.seed not in clear], shielded)
+        out["within_buffer"] = {
+            "episodes": len(unshielded),
+            "below": sum(e.min_reserve_n is not None and e.min_reserve_n < buffer_n for e in unshielded),
+            "bucked": sum(map(_bucked, unshielded)),
+        }
     return out
 
 
@@ -183,11 +190,32 @@ def cell_time_cost(cell: dict[str, Any]) -> dict[str, Any]:
     return time_cost(_records(cell, "unshielded"), _records(cell, "shielded"), cell["shielded"].get("threshold_n"))
 
 
+def cell_refusals(cell: dict[str, Any]) -> dict[str, float]:
+    """The shielded arm's ``refusals_per_step`` (:func:`~crane_gym.experiments.rollout.summarize`)
+    recomputed from a ``shield_eval.json`` cell's records (empty where they predate it)."""
+    return summarize(_records(cell, "shielded"))["refusals_per_step"]
+
+
+def describe_refusals(per_step: dict[str, float]) -> str:
+    """``refusals_per_step`` in words, the most frequent first."""
+    if not per_step:
+        return "no refusals recorded"
+    ranked = sorted(per_step.items(), key=lambda kv: -kv[1])
+    return "proposal refused on " + ", ".join(f"{name} at {rate:.3f}" for name, rate in ranked) + " of the steps"
+
+
 def describe_time_cost(cost: dict[str, Any], buffer_n: float | None) -> str:
     """One line of :func:`time_cost`: the extra time per delivery kept, its median and 90th
     percentile, and split by the buffer."""
+    exposure = ""
+    if "within_buffer" in cost:
+        w = cost["within_buffer"]
+        exposure = (
+            f"; unshielded, {w['below']} of {w['episodes']} episodes fell below the {buffer_n:g} N buffer "
+            f"({w['bucked']} bucked)"
+        )
     if not cost["episodes"]:
-        return "no seed delivered in both arms"
+        return "no seed delivered in both arms" + exposure
 
     def extra(c: dict[str, Any]) -> float:
         return c["second_mean_time_s"] - c["first_mean_time_s"]
@@ -205,7 +233,7 @@ def describe_time_cost(cost: dict[str, Any], buffer_n: float | None) -> str:
             share = f", {100 * extra(c) * c['episodes'] / total:.0f}% of the extra time" if total > 0 else ""
             parts.append(f"{what}: {c['episodes']}" + (f", {extra(c):+.2f} s each{share}" if c["episodes"] else ""))
         line += "; " + "; ".join(parts)
-    return line
+    return line + exposure
 
 
 # ---------------------------------------------------------------------- configs

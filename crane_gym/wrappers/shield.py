@@ -124,7 +124,8 @@ executed (among those within
 ``FALLBACK_TIE_N`` of it, the one nearest to full braking) with ``infeasible`` set.
 Which backup certified the executed plan (the gentlest that does) and when it takes
 over (``switch_time_s``: one control step, a push's switch time; 0 for a replay) are
-reported.
+reported, and so is why the proposal was not certified (``refused``: which of the step
+checks and the barriers it failed, ``REFUSALS``).
 
 **Pushes: a later switch** (``pushes``, on by default: ``DEFAULT_PUSHES``): a plan need
 not switch to its backup after one step. The candidates also include *held pushes*: the
@@ -250,6 +251,15 @@ RECOVERY_STEPS = (1.0, 0.25)
 RECOVERY_STEP_RAD = 0.01
 RECOVERY_GRADIENT_N_PER_RAD = 10.0
 _JERKS = (0.1, 0.25, 0.5, 1.0)  # the proposal reached from the last action by steps of at most these
+#: What ``refused`` in the report names, in this order: the checks the proposal itself
+#: failed (module docstring). The step checks come first, and a proposal that breaks
+#: them under every backup is not predicted, so its barriers are not named: ``step`` (the
+#: change from the last action beyond the step limit), ``backup_step`` (the switch to
+#: every backup beyond ``BACKUP_JERK`` times it); then the barriers that no backup within
+#: the step checks keeps: ``level`` (the reserve), ``swing`` (the swing cap),
+#: ``settled`` (the pose where the backup stops); ``combined``: each is kept by some
+#: backup, all three by none.
+REFUSALS = ("step", "backup_step", "level", "swing", "settled", "combined")
 #: Whether the candidates include held pushes (``pushes``, module docstring).
 DEFAULT_PUSHES = True
 #: With ``pushes``: the switch times [control steps] of the pushes, each driving the base,
@@ -373,6 +383,8 @@ class ShieldReport:
     level_n: float  #: the reserve the plan had to keep (``L``, module docstring)
     recovering: bool  #: a recovery candidate was executed (``recover``, module docstring)
     push: bool  #: a held push was executed (``pushes``, module docstring)
+    #: why the proposal was not certified: ``REFUSALS`` joined by "+" ("" where it passed)
+    refused: str
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -760,6 +772,7 @@ class SafetyFilter:
         room, keep = self.swing_room(s), np.minimum(at_rest, self.threshold_n) - SETTLED_SLACK_N
         ok = self._barriers(pred, level, room, keep)[:, 0] & smooth[:, 0]
         passed = ok.any(axis=1)
+        refused = self._refusals(pred, level, room, keep, smooth[:, 0], proposed, hold, allowed, passed)
         gentlest = np.argmax(ok, axis=1)
         idx = np.arange(n)
         executed, used = proposed.copy(), np.where(passed, gentlest, -1)
@@ -811,8 +824,43 @@ class SafetyFilter:
             "level_n": level,
             "recovering": recovering,
             "push": push,
+            "refused": refused,
         }
         return executed, report
+
+    @staticmethod
+    def _refusals(
+        pred: Prediction,
+        level: np.ndarray,
+        room: np.ndarray,
+        keep: np.ndarray,
+        smooth: np.ndarray,
+        proposed: np.ndarray,
+        hold: np.ndarray,
+        allowed: np.ndarray,
+        passed: np.ndarray,
+    ) -> np.ndarray:
+        """(N,) ``refused`` of the report: the ``REFUSALS`` of each crane's proposal
+        (``pred`` of the proposal first, ``smooth`` (N, backups) its step checks)."""
+        first = np.abs(proposed - hold).max(axis=1) <= allowed + 1e-9
+        kept = [
+            (pred.reserve[:, 0] >= level[:, None]) & smooth,
+            (pred.swing[:, 0] <= room[:, None]) & smooth,
+            (pred.settled[:, 0] >= keep[:, None]) & smooth,
+        ]
+        out = []
+        for i in range(len(passed)):
+            if passed[i]:
+                names = []
+            elif not first[i]:
+                names = ["step"]
+            elif not smooth[i].any():
+                names = ["backup_step"]
+            else:
+                names = [n for n, k in zip(("level", "swing", "settled"), kept, strict=True) if not k[i].any()]
+                names = names or ["combined"]
+            out.append("+".join(names))
+        return np.array(out, dtype=str) if out else np.zeros(0, dtype=str)
 
     def _predict(
         self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None, holds: np.ndarray | None = None

@@ -160,8 +160,15 @@ def test_time_cost_tells_the_seeds_close_to_the_buffer_from_the_clear_ones():
     line = describe_time_cost(got, 20.0)
     assert "clear of the 20 N buffer unshielded: 2, +1.00 s each, 18% of the extra time" in line
     assert "closer: 1, +9.00 s each, 82% of the extra time" in line
-    assert "clear" not in time_cost(off, on)
-    assert describe_time_cost(time_cost(off[:1], on[3:]), 20.0) == "no seed delivered in both arms"
+    # where the shield has to act at all: every unshielded episode below the buffer (seed 2)
+    off.append(Episode(4, "bucking", 100, 2.5, -1.0, -1.0, 1.0, min_reserve_n=0.0))
+    got = time_cost(off, on, 20.0)
+    assert got["within_buffer"] == {"episodes": 5, "below": 2, "bucked": 1}
+    assert describe_time_cost(got, 20.0).endswith("; unshielded, 2 of 5 episodes fell below the 20 N buffer (1 bucked)")
+    assert "clear" not in time_cost(off, on) and "within_buffer" not in time_cost(off, on)
+    assert describe_time_cost(time_cost(off[:1], on[3:], 20.0), 20.0) == (
+        "no seed delivered in both arms; unshielded, 0 of 1 episodes fell below the 20 N buffer (0 bucked)"
+    )
 
 
 def _dies_on_three(x: int) -> int:
@@ -259,6 +266,9 @@ def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
     assert two == records(5) == records(1)
     assert all(r["outcome"] in ("bucking", "time_limit") and 0 < r["steps"] <= 30 for r in two)
     assert any(r["interventions"] for r in two) == shielded
+    # each intervention follows a refusal, counted per check (none unshielded)
+    assert any(r["refusals"] for r in two) == shielded
+    assert all(sum(r["refusals"].values()) >= r["interventions"] for r in two)
     assert all(r["final_distance_m"] > 0.0 for r in two)
     with pytest.raises(crane_gym.UserError, match="num_envs"):
         play_vector(MobileBoomCraneFastVecEnv(num_envs=3, autoreset=False), lambda o: np.zeros((3, 4)), [0, 1])

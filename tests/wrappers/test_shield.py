@@ -53,7 +53,9 @@ def test_a_safe_action_passes_unchanged():
         "level_n",
         "recovering",
         "push",
+        "refused",
     }
+    assert report["refused"] == ""
     assert report["backup"] in BACKUPS and report["switch_time_s"] == env.unwrapped.dt and not report["replay"]
 
 
@@ -772,6 +774,55 @@ def _pump(env, steps):
         if terminated or truncated:
             break
     return widest, info.get("termination_reason")
+
+
+@pytest.mark.parametrize("pendulum", ["single", "double"])
+def test_the_report_names_the_checks_the_proposal_failed(pendulum):
+    """``refused`` is empty exactly where the proposal was certified; where it was not,
+    each barrier it names fails under every backup the step checks allow (predicted
+    without the filter's mask), a "step" proposal breaks the step limit, and the
+    episode's ``refusals`` count the steps per check."""
+    from crane_gym.experiments.rollout import play
+    from crane_gym.wrappers.shield import REFUSALS, SETTLED_SLACK_N
+
+    env_id = "MobileBoomCrane-v0" if pendulum == "single" else "MobileBoomCraneDoublePendulum-v0"
+    env = StabilityShield(gymnasium.make(env_id, payload_mass_range=(1.5, 2.5)))
+    f = env.shield
+    seen, counted = set(), {}
+    original = f.filter_batch
+
+    def checked(s, actions):
+        proposed = np.clip(np.asarray(actions, dtype=float).reshape(1, 4), -1, 1)
+        hold = np.clip(s.accel.T / f.scale, -1, 1)
+        at_rest = f.reserve_at_rest(s)
+        allowed = f.step_limit(s, at_rest)
+        smooth = f._smooth(s, proposed[:, None], hold, allowed)[0, 0]
+        pred = f._predict(s, proposed[:, None])  # every backup, no mask
+        excursion = f._excursion.copy()
+        executed, report = original(s, actions)
+        level = f.levels(s, at_rest) + f._excursion  # as filter_batch updated it
+        kept = {
+            "level": pred.reserve[0, 0] >= level[0],
+            "swing": pred.swing[0, 0] <= f.swing_room(s)[0],
+            "settled": pred.settled[0, 0] >= min(at_rest[0], f.threshold_n) - SETTLED_SLACK_N,
+        }
+        certified = smooth & kept["level"] & kept["swing"] & kept["settled"]
+        names = report["refused"][0].split("+") if report["refused"][0] else []
+        assert (not names) == bool(certified.any()), (names, certified, excursion)
+        assert set(names) <= set(REFUSALS)
+        if "step" in names:
+            assert np.abs(proposed - hold).max() > allowed[0]
+        for name in set(names) & set(kept):
+            assert not (kept[name] & smooth).any(), (name, kept, smooth)
+        seen.update(names)
+        for name in names:
+            counted[name] = counted.get(name, 0) + 1
+        return executed, report
+
+    f.filter_batch = checked
+    env.action_space.seed(4)
+    episode = play(env, lambda _: env.action_space.sample(), seed=4, max_steps=150)
+    assert episode.refusals == counted and {"step", "level"} <= seen, seen
 
 
 def test_a_pumped_double_pendulum_is_held_near_its_swing_cap(monkeypatch):
