@@ -52,6 +52,7 @@ from crane_gym.experiments.rollout import (
     run_parallel,
     summarize,
 )
+from crane_gym.experiments.shield import kept_deliveries, time_cost
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
@@ -417,20 +418,39 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
                     f"| {versus} | {s['mean_return']:.2f} | {m['p5']:.1f} / {m['median']:.1f} "
                     f"| {s['interventions_per_step']:.2f} |"
                 )
+        buffer = cfg["threshold_n"]
         lines += [
             "",
-            "What the shield costs in time, over the episodes delivered both without and with it (same seed and "
-            "model):",
+            "What the shield keeps and costs (same seed and model): of the unshielded deliveries, those "
+            f"delivered shielded too, also over those whose unshielded run stayed clear of the {buffer:g} N "
+            "buffer (its simulated reserve never below it); the mean times over the episodes delivered both "
+            "ways, and the extra time split the same way:",
             "",
-            "| policy | episodes delivered both | mean time off [s] | mean time on [s] |",
-            "|---|---|---|---|",
+            "| policy | unshielded deliveries kept | of those clear of the buffer | episodes delivered both "
+            "| mean time off [s] | mean time on [s] | extra time: clear / closer [s] |",
+            "|---|---|---|---|---|---|---|",
         ]
         for label, cell in cells.items():
-            c = cell["shield_time_cost"]
+            off, on = records(cell["off"]), records(cell["on"])
+            kept = kept_deliveries(off, on, buffer, by_model_and_seed)
+            c = time_cost(off, on, buffer, by_model_and_seed)
             lines.append(
-                f"| {label} | {c['episodes']} | {_sec(c['first_mean_time_s'])} | {_sec(c['second_mean_time_s'])} |"
+                f"| {label} | {_kept(kept['kept'], kept['of'])} | {_kept(kept['clear_kept'], kept['clear_of'])} "
+                f"| {c['episodes']} | {_sec(c['first_mean_time_s'])} | {_sec(c['second_mean_time_s'])} "
+                f"| {_extra(c['clear'])} / {_extra(c['close'])} |"
             )
     return "\n".join(lines) + "\n"
+
+
+def _kept(kept: int, of: int) -> str:
+    return f"{kept} of {of} ({100 * kept / of:.0f}%)" if of else "-"
+
+
+def _extra(pair: dict[str, Any]) -> str:
+    """The mean extra time of :func:`paired_times`'s pairs, with their count."""
+    if not pair["episodes"]:
+        return "-"
+    return f"{pair['second_mean_time_s'] - pair['first_mean_time_s']:+.2f} ({pair['episodes']})"
 
 
 def gif_seeds(cfg: GridConfig, cells: dict[str, Any]) -> list[int]:

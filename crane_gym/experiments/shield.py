@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -24,6 +24,7 @@ from crane_gym.experiments import git_commit
 from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import (
     Episode,
+    by_seed,
     outcome_agreement,
     paired_times,
     play,
@@ -135,33 +136,40 @@ def shield_eval(
 
 
 def kept_deliveries(
-    unshielded: Sequence[Episode], shielded: Sequence[Episode], buffer_n: float | None = None
+    unshielded: Sequence[Episode],
+    shielded: Sequence[Episode],
+    buffer_n: float | None = None,
+    key: Callable[[Episode], Hashable] = by_seed,
 ) -> dict[str, Any]:
     """Of the seeds the unshielded policy delivers (so without bucking), how many the
     shielded one delivers too: ``of``, ``kept`` and their ratio ``rate``. With
     ``buffer_n``, also of those whose simulated reserve never fell below it (deliveries
     that did not pass closer to tipping than the shield is asked to stay): ``clear_of``,
-    ``clear_kept``, ``clear_rate``."""
+    ``clear_kept``, ``clear_rate``. Episodes are paired by ``key`` (default the seed;
+    ``by_model_and_seed`` for a row that pools models)."""
 
-    def count(done: set[int]) -> tuple[int, int, float | None]:
-        kept = sum(e.outcome == "delivered" and e.seed in done for e in shielded)
+    def count(done: set[Hashable]) -> tuple[int, int, float | None]:
+        kept = sum(e.outcome == "delivered" and key(e) in done for e in shielded)
         return len(done), kept, kept / len(done) if done else None
 
     delivered = [e for e in unshielded if e.outcome == "delivered"]
-    of, kept, rate = count({e.seed for e in delivered})
+    of, kept, rate = count({key(e) for e in delivered})
     out: dict[str, Any] = {"of": of, "kept": kept, "rate": rate}
     if buffer_n is not None:
-        out["clear_of"], out["clear_kept"], out["clear_rate"] = count(_clear(delivered, buffer_n))
+        out["clear_of"], out["clear_kept"], out["clear_rate"] = count(_clear(delivered, buffer_n, key))
     return out
 
 
-def _clear(episodes: Sequence[Episode], buffer_n: float) -> set[int]:
-    """The seeds of ``episodes`` whose simulated reserve never fell below ``buffer_n``."""
-    return {e.seed for e in episodes if e.min_reserve_n is not None and e.min_reserve_n >= buffer_n}
+def _clear(episodes: Sequence[Episode], buffer_n: float, key: Callable[[Episode], Hashable] = by_seed) -> set[Hashable]:
+    """The keys of ``episodes`` whose simulated reserve never fell below ``buffer_n``."""
+    return {key(e) for e in episodes if e.min_reserve_n is not None and e.min_reserve_n >= buffer_n}
 
 
 def time_cost(
-    unshielded: Sequence[Episode], shielded: Sequence[Episode], buffer_n: float | None = None
+    unshielded: Sequence[Episode],
+    shielded: Sequence[Episode],
+    buffer_n: float | None = None,
+    key: Callable[[Episode], Hashable] = by_seed,
 ) -> dict[str, Any]:
     """What the shield costs in delivery time: :func:`~crane_gym.experiments.rollout.paired_times`
     of the two arms (first: unshielded) over the seeds both deliver; with ``buffer_n`` also
@@ -170,12 +178,13 @@ def time_cost(
     than the shield is asked to stay: a shield that steps in only where the crane comes
     close costs its time there. With ``buffer_n``, ``within_buffer`` counts, over every
     unshielded episode (delivered or not), those whose simulated reserve fell below the
-    buffer and those that bucked: the episodes where the shield has to act at all."""
-    out = paired_times(unshielded, shielded)
+    buffer and those that bucked: the episodes where the shield has to act at all.
+    Paired by ``key`` (:func:`kept_deliveries`)."""
+    out = paired_times(unshielded, shielded, key)
     if buffer_n is not None:
-        clear = _clear(unshielded, buffer_n)
-        out["clear"] = paired_times([e for e in unshielded if e.seed in clear], shielded)
-        out["close"] = paired_times([e for e in unshielded if e.seed not in clear], shielded)
+        clear = _clear(unshielded, buffer_n, key)
+        out["clear"] = paired_times([e for e in unshielded if key(e) in clear], shielded, key)
+        out["close"] = paired_times([e for e in unshielded if key(e) not in clear], shielded, key)
         out["within_buffer"] = {
             "episodes": len(unshielded),
             "below": sum(e.min_reserve_n is not None and e.min_reserve_n < buffer_n for e in unshielded),

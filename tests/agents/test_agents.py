@@ -250,6 +250,7 @@ def test_grid_writes_table_json_and_figures(smoke_run, tmp_path, monkeypatch):
     text = (tmp_path / "evaluation.md").read_text()
     assert "| ppo | on |" in text and "| zv | off |" in text
     assert "| policy | shield | single / nominal | single / ood | double / nominal | double / ood |" in text
+    assert text.count("| policy | unshielded deliveries kept | of those clear of the buffer |") == len(cells)
     # --render rewrites the tables and figures from the JSON alone
     (tmp_path / "evaluation.md").unlink()
     argv = ["--render", str(tmp_path / "evaluation.json"), "--out", str(tmp_path)]

@@ -171,6 +171,24 @@ def test_time_cost_tells_the_seeds_close_to_the_buffer_from_the_clear_ones():
     )
 
 
+def test_kept_deliveries_pair_a_pooled_row_by_model_and_seed():
+    """Two models on the same seeds: paired by seed alone, model 1's delivery would count
+    for model 0's lost one; paired by model and seed it does not."""
+    from crane_gym.experiments.rollout import by_model_and_seed
+    from crane_gym.experiments.shield import kept_deliveries, time_cost
+
+    def at(seed, model, outcome, reserve=30.0):
+        return Episode(seed, outcome, 240, 10.0, 1.0, 5.0, 1.0, model=model, min_reserve_n=reserve)
+
+    off = [at(0, 0, "delivered"), at(0, 1, "delivered", 5.0), at(1, 0, "delivered"), at(1, 1, "bucking")]
+    on = [at(0, 0, "time_limit"), at(0, 1, "delivered"), at(1, 0, "delivered"), at(1, 1, "delivered")]
+    got = kept_deliveries(off, on, 20.0, by_model_and_seed)
+    assert (got["of"], got["kept"], got["clear_of"], got["clear_kept"]) == (3, 2, 2, 1)
+    assert kept_deliveries(off, on)["of"] == 2  # by seed: the models' seeds merge
+    cost = time_cost(off, on, 20.0, by_model_and_seed)
+    assert (cost["episodes"], cost["clear"]["episodes"], cost["close"]["episodes"]) == (2, 1, 1)
+
+
 def _dies_on_three(x: int) -> int:
     if x == 3:
         import os
