@@ -33,10 +33,10 @@ for the single pendulum, both modes of [4.1]-[4.2] for the double (the shapers
 convolved).
 The standard anti-sway practice: the same moves end with (nearly) no residual swing,
 at the price of half a period per shaped mode. ``zv-half`` is ZV at half of every
-acceleration and speed limit: the stability shield's backup brakes at half the limits
-and refuses actions after which its predicted swing would pass 0.3 rad
-(``wrappers/shield.py``), which full-limit moves (a / g = 0.2 rad while accelerating)
-run into; at half the limits the shield rarely has to intervene.
+acceleration and speed limit, the limits at which the stability shield's gentler
+backup brakes (``wrappers/shield.py``): a move the shield can always brake the same way,
+and a smaller swing (a / g = 0.2 rad while accelerating at full limits), so the shield
+has to intervene less.
 """
 
 from __future__ import annotations
