@@ -188,8 +188,9 @@ def play_vector(
                 infeasible += flag
                 run = np.where(flag, run + 1, 0)
                 longest = np.maximum(longest, run)
-                for i, refused in enumerate(info["shield"].get("refused", ())):
-                    _count_refusals(refusals[i], refused)
+                refused = np.asarray(info["shield"].get("refused", np.zeros(n, dtype=str)))
+                for i in np.flatnonzero(refused != ""):
+                    _count_refusals(refusals[i], str(refused[i]))
             ended = np.asarray(terminated) | np.asarray(truncated)
             if not ended.any():
                 continue
@@ -304,6 +305,9 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
     steps = max(sum(e.steps for e in episodes), 1)
     margins = np.array([e.min_margin_deg for e in episodes])
     short = [e.final_distance_m for e in episodes if e.outcome == "time_limit" and e.final_distance_m is not None]
+    refusals: Counter[str] = Counter()
+    for e in episodes:
+        refusals.update(e.refusals)
     return {
         "episodes": n,
         "successes": len(times),
@@ -325,9 +329,7 @@ def summarize(episodes: Sequence[Episode]) -> dict[str, Any]:
         "infeasible_per_step": sum(e.infeasible for e in episodes) / steps,
         "longest_infeasible_s": max((e.longest_infeasible * e.time_s / max(e.steps, 1) for e in episodes), default=0.0),
         "time_limit_distance_m": float(np.median(short)) if short else None,
-        "refusals_per_step": {
-            k: v / steps for k, v in sorted(sum((Counter(e.refusals) for e in episodes), Counter()).items())
-        },
+        "refusals_per_step": {k: v / steps for k, v in sorted(refusals.items())},
     }
 
 

@@ -322,6 +322,12 @@ class ShieldState:
         return ShieldState(*(getattr(self, f)[..., idx] for f in self.__dataclass_fields__))
 
 
+def _within_step(candidates: np.ndarray, hold: np.ndarray, allowed: np.ndarray) -> np.ndarray:
+    """(N, C): whether each candidate (N, C, 4) is reached from the last action ``hold``
+    (N, 4) by a step within ``allowed`` (N,) (largest component, normalized)."""
+    return np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9
+
+
 def _amplitude(shapes: np.ndarray, sizes: list[np.ndarray]) -> np.ndarray:
     """An upper bound [rad] on the swing of the upper segment and of the lower one
     (its angle to the vertical; single: the cable), so also of the line from the tip to
@@ -842,25 +848,20 @@ class SafetyFilter:
     ) -> np.ndarray:
         """(N,) ``refused`` of the report: the ``REFUSALS`` of each crane's proposal
         (``pred`` of the proposal first, ``smooth`` (N, backups) its step checks)."""
-        first = np.abs(proposed - hold).max(axis=1) <= allowed + 1e-9
-        kept = [
-            (pred.reserve[:, 0] >= level[:, None]) & smooth,
-            (pred.swing[:, 0] <= room[:, None]) & smooth,
-            (pred.settled[:, 0] >= keep[:, None]) & smooth,
-        ]
-        out = []
-        for i in range(len(passed)):
-            if passed[i]:
-                names = []
-            elif not first[i]:
-                names = ["step"]
-            elif not smooth[i].any():
-                names = ["backup_step"]
-            else:
-                names = [n for n, k in zip(("level", "swing", "settled"), kept, strict=True) if not k[i].any()]
-                names = names or ["combined"]
-            out.append("+".join(names))
-        return np.array(out, dtype=str) if out else np.zeros(0, dtype=str)
+        step = ~passed & ~_within_step(proposed[:, None], hold, allowed)[:, 0]
+        predicted = ~passed & ~step & smooth.any(axis=1)
+        failed = {
+            "step": step,
+            "backup_step": ~passed & ~step & ~predicted,
+            "level": predicted & ~((pred.reserve[:, 0] >= level[:, None]) & smooth).any(axis=1),
+            "swing": predicted & ~((pred.swing[:, 0] <= room[:, None]) & smooth).any(axis=1),
+            "settled": predicted & ~((pred.settled[:, 0] >= keep[:, None]) & smooth).any(axis=1),
+        }
+        failed["combined"] = predicted & ~(failed["level"] | failed["swing"] | failed["settled"])
+        out = np.full(len(passed), "", dtype=f"U{len('+'.join(REFUSALS))}")
+        for name in REFUSALS:
+            out = np.char.add(out, np.where(failed[name], name + "+", ""))
+        return np.char.rstrip(out, "+")
 
     def _predict(
         self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None, holds: np.ndarray | None = None
@@ -917,7 +918,7 @@ class SafetyFilter:
         steps = np.broadcast_to(1.0 if holds is None else np.asarray(holds, dtype=float), candidates.shape[:2])
         after = np.clip(rates + candidates * self.scale * self.dt * steps[..., None], -caps, caps)  # at the switch
         jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in _FRACTIONS]
-        first = np.abs(candidates - hold[:, None]).max(axis=2) <= allowed[:, None] + 1e-9
+        first = _within_step(candidates, hold, allowed)
         to_backup = np.stack(jumps, axis=2) <= BACKUP_JERK * allowed[:, None, None] + 1e-9
         return first[..., None] & to_backup
 
