@@ -18,7 +18,9 @@ writes ``evaluation.json``, ``evaluation.md`` and the figures (``agents.plots``;
 finished block (pendulum and regime) is also saved in ``runs/eval_cache/<grid name>/``
 and reused by the next call of the same grid (its config; ``block_commits`` in the JSON
 says which commit ran each block), so an interrupted grid resumes and blocks run by
-separate processes (``--only-pendulum``, ``--only-regime``) come together.
+separate processes (``--only-pendulum``, ``--only-regime``) come together. A grid given
+more ``episodes`` extends the blocks it finds with fewer (in the cache, or in an earlier
+result: ``--extend results/evaluation.json``), playing only the seeds they lack.
 ``--model`` takes a run directory of ``agents.train`` (or its ``model.zip``), loaded as
 ``--policy model:DIR`` is everywhere (:mod:`crane_gym.experiments.policies`). Loading a
 model unpickles it: only load models from sources you trust.
@@ -262,13 +264,45 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
     return {"mean": float(np.mean(values)), "std": float(np.std(values)), "min": min(values), "max": max(values)}
 
 
-def _block_key(config: Any, pendulum: str, regime: str) -> Any:
+def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True) -> Any:
     """What a block's cells depend on: the policies, the seeds, the shield's buffer, its
-    pendulum and its regime (not the other blocks, nor the GIFs)."""
+    pendulum and its regime (not the other blocks, nor the GIFs); without ``episodes``,
+    all but the number of seeds (a block that a longer grid extends)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
         return None
-    keep = ("agents", "baselines", "episodes", "seed", "threshold_n")
+    keep = ("agents", "baselines", "seed", "threshold_n") + (("episodes",) if episodes else ())
     return {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
+
+
+class _Saved(NamedTuple):
+    """A block run before: its cells, the grid config and the commit it ran at."""
+
+    cells: dict[str, Any]
+    config: dict[str, Any]
+    commit: str
+
+
+def _arm(per_model: list[list[Episode]], fresh: bool = True) -> dict[str, Any]:
+    """One arm of a cell: the summary of all its episodes pooled, the summary of each
+    model's (``per_seed``), their spread and the records. ``fresh=False``: some records
+    came from before the shield reported its refusals, so ``refusals_per_step`` is None
+    rather than a count of only the newer episodes."""
+    pooled = [e for eps in per_model for e in eps]
+    summaries = [summarize(eps) for eps in per_model]
+    arm = {
+        **summarize(pooled),
+        "per_seed": summaries,
+        "spread": {k: _spread(summaries, k) for k in ("success_rate", "bucking_rate", "mean_time_s")},
+        "records": [e.as_dict(4) for e in pooled],
+    }
+    if not fresh:
+        for summary in (arm, *summaries):
+            summary["refusals_per_step"] = None
+    return arm
+
+
+def _seeds(first: int, n: int) -> str:
+    return f"seeds {first}-{first + n - 1}"
 
 
 def run_grid(
@@ -279,6 +313,7 @@ def run_grid(
     pendulums: tuple[str, ...] | None = None,
     regimes: tuple[str, ...] | None = None,
     commits: dict[str, str] | None = None,
+    extend: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Every block (pendulum and regime) and cell: for the agents, each training seed on
     the same evaluation seeds (summaries per seed, their spread, and all episodes
@@ -288,20 +323,38 @@ def run_grid(
     block's regime (other blocks may differ): an interrupted grid resumes,
     and blocks run in separate processes come together; ``commits`` (if given) gets
     the commit each block was run at. ``pendulums`` and ``regimes`` run only those
-    blocks (the others: from the cache, or left out)."""
+    blocks (the others: from the cache, or left out).
+
+    A saved block with fewer episodes (the same first seed), from the cache or from
+    ``extend`` (an earlier ``evaluation.json``), is extended: only the seeds it lacks
+    are played, appended to its records, and ``commits`` names both commits with their
+    seeds."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
     here = commit()
     blocks: dict[str, Any] = {}
     for key, pendulum, name in cfg.blocks():
-        saved = None if cache is None else cache / f"{pendulum}_{name}.json"
-        if saved is not None and saved.is_file():
-            data = json.loads(saved.read_text())
-            if _block_key(data.get("config"), pendulum, name) == _block_key(config, pendulum, name):
-                blocks[key] = data["cells"]
-                if commits is not None:
-                    commits[key] = data.get("commit", "unknown")
-                continue
+        saved_path = None if cache is None else cache / f"{pendulum}_{name}.json"
+        candidates = []
+        if saved_path is not None and saved_path.is_file():
+            data = json.loads(saved_path.read_text())
+            candidates.append(_Saved(data["cells"], data.get("config"), data.get("commit", "unknown")))
+        if extend is not None and key in extend.get("cells", {}):
+            done = extend.get("block_commits", {}).get(key, extend.get("commit", "unknown"))
+            candidates.append(_Saved(extend["cells"][key], extend.get("config"), done))
+        same = [c for c in candidates if _block_key(c.config, pendulum, name) == _block_key(config, pendulum, name)]
+        if same:
+            blocks[key] = same[0].cells
+            if commits is not None:
+                commits[key] = same[0].commit
+            continue
+        shorter = [
+            c
+            for c in candidates
+            if _block_key(c.config, pendulum, name, episodes=False) == _block_key(config, pendulum, name, False)
+            and c.config["episodes"] < cfg.episodes
+        ]
+        before = max(shorter, key=lambda c: c.config["episodes"], default=None)
         if (pendulums is not None and pendulum not in pendulums) or (regimes is not None and name not in regimes):
             continue
         regime = cfg.regimes[name]
@@ -312,18 +365,21 @@ def run_grid(
             },
             **{b: (b,) for b in cfg.baselines},
         }
+        done = 0 if before is None else before.config["episodes"]
         cells: dict[str, Any] = {}
         for label, specs in policies.items():
             if not specs:  # no model of this agent for this pendulum
                 continue
             cell: dict[str, Any] = {"policies": list(specs)}
             for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
-                per_seed = [
-                    evaluate(
+                old = [] if before is None else before.cells[label][arm]["records"]
+                per_model = [
+                    [Episode.from_dict(r) for r in old if r.get("model", 0) == k]
+                    + evaluate(
                         spec,
                         shield_n,
-                        cfg.episodes,
-                        cfg.seed,
+                        cfg.episodes - done,
+                        cfg.seed + done,
                         pendulum,
                         regime.payload_mass,
                         regime.start_reserve_n,
@@ -334,23 +390,23 @@ def run_grid(
                     )
                     for k, spec in enumerate(specs)
                 ]
-                pooled = [e for eps in per_seed for e in eps]
-                summaries = [summarize(eps) for eps in per_seed]
-                cell[arm] = {
-                    **summarize(pooled),
-                    "per_seed": summaries,
-                    "spread": {k: _spread(summaries, k) for k in ("success_rate", "bucking_rate", "mean_time_s")},
-                    "records": [e.as_dict(4) for e in pooled],
-                }
+                cell[arm] = _arm(per_model, fresh=all("refusals" in r for r in old))
             off, on = (records(cell[arm]) for arm in ("off", "on"))
             cell["shield_time_cost"] = paired_times(off, on, by_model_and_seed)
             cells[label] = cell
         blocks[key] = cells
+        ran = (
+            here
+            if before is None
+            else (
+                f"{before.commit} ({_seeds(cfg.seed, done)}) + {here} ({_seeds(cfg.seed + done, cfg.episodes - done)})"
+            )
+        )
         if commits is not None:
-            commits[key] = here
-        if saved is not None:
-            saved.parent.mkdir(parents=True, exist_ok=True)
-            write_text(saved, json.dumps({"config": config, "commit": here, "cells": cells}) + "\n")
+            commits[key] = ran
+        if saved_path is not None:
+            saved_path.parent.mkdir(parents=True, exist_ok=True)
+            write_text(saved_path, json.dumps({"config": config, "commit": ran, "cells": cells}) + "\n")
     return blocks
 
 
@@ -388,7 +444,11 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
     ]
     others = {k: c for k, c in data.get("block_commits", {}).items() if c != data["commit"]}
     if others:
-        lines[0] += " Blocks taken from the cache ran at: " + ", ".join(f"{k} `{c}`" for k, c in others.items()) + "."
+        lines[0] += (
+            " Blocks run by earlier calls (the cache, or a result this one extends) ran at: "
+            + ", ".join(f"{k} `{c}`" for k, c in others.items())
+            + "."
+        )
     for key, cells in data["cells"].items():
         pendulum, name = key.split(" / ")
         lines += [
@@ -543,6 +603,17 @@ def write_grid(data: dict[str, Any], out_dir: Path, json_too: bool = True) -> li
 
 
 # ---------------------------------------------------------------------- CLI
+def read_result(path: Path, flag: str) -> dict[str, Any]:
+    """An ``evaluation.json`` of ``--grid``, or a UserError naming ``flag``."""
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise UserError(f"{flag}: cannot read {path} as JSON ({exc})") from exc
+    if not isinstance(data, dict) or not {"command", "commit", "config", "cells"} <= set(data):
+        raise UserError(f"{flag}: {path} is not an evaluation.json of --grid")
+    return data
+
+
 def _on_off(value: str) -> bool:
     if value not in ("on", "off"):
         raise argparse.ArgumentTypeError(f"expected on or off, got {value!r}")
@@ -593,18 +664,20 @@ def main(argv: list[str] | None = None) -> int:
         metavar="NAME",
         help="--grid: run only this regime's blocks (repeatable), as --only-pendulum",
     )
+    parser.add_argument(
+        "--extend",
+        type=Path,
+        metavar="EVALUATION_JSON",
+        help="--grid: reuse the blocks of this earlier result that ran fewer episodes of the same grid "
+        "from the same first seed; only the seeds they lack are played",
+    )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     progress = not args.no_progress
     command = shlex.join(["python", "-m", "agents.evaluate", *(argv if argv is not None else sys.argv[1:])])
     try:
         if args.render is not None:
-            try:
-                data = json.loads(args.render.read_text())
-            except (OSError, ValueError) as exc:
-                raise UserError(f"--render: cannot read {args.render} as JSON ({exc})") from exc
-            if not isinstance(data, dict) or not {"command", "commit", "config", "cells"} <= set(data):
-                raise UserError(f"--render: {args.render} is not an evaluation.json of --grid")
+            data = read_result(args.render, "--render")
             for path in write_grid(data, args.out, json_too=False):
                 print(f"wrote {path}", file=sys.stderr)
             print(overview(data))
@@ -619,7 +692,8 @@ def main(argv: list[str] | None = None) -> int:
             regimes = tuple(args.only_regime) if args.only_regime else None
             commits: dict[str, str] = {}
             cache_dir = None if str(cache) == "none" else cache
-            cells = run_grid(cfg, args.workers, progress, cache_dir, only, regimes, commits)
+            extend = None if args.extend is None else read_result(args.extend, "--extend")
+            cells = run_grid(cfg, args.workers, progress, cache_dir, only, regimes, commits, extend)
             missing = [key for key, _, _ in cfg.blocks() if key not in cells]
             if missing:
                 print(

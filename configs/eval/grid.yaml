@@ -3,7 +3,9 @@
 # evaluated on the pendulum it was trained on) and baseline, shield off and on, on the
 # same evaluation seeds, in three regimes (issue 14). Finished blocks are saved in
 # runs/eval_cache/grid/ and reused: `--only-pendulum single` and `--only-pendulum double`
-# can run in two processes, and a last call without it writes everything.
+# can run in two processes, and a last call without it writes everything. The committed
+# result ran 100 episodes first and was then extended to 200, playing only the seeds
+# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs).
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
   # the best agents, trained without the shield: fine-tuned with the exploration re-opened
@@ -15,7 +17,7 @@ regimes:
   nominal: {payload_mass: [0.5, 2.5]}                # the env's default payloads and starts
   heavy: {payload_mass: [1.5, 2.5]}                  # default starts
   ood: {payload_mass: [2.5, 3.5], crane: configs/crane/lab_long_cable.yaml}   # heavier than trained, cable 20% longer
-episodes: 100              # per cell and per training seed
+episodes: 200              # per cell and per training seed
 seed: 200000               # clear of the training (0..) and shield (0.., 10000.., 100000..) seeds
 threshold_n: 20.0          # the shield v2 buffer (results/shield/README.md)
 gifs: 2                    # seeds recorded (results/gifs), shield off and on, single nominal: where gif_policy bucks unshielded first

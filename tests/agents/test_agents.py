@@ -270,6 +270,42 @@ def test_grid_writes_table_json_and_figures(smoke_run, tmp_path, monkeypatch):
     assert evaluate.run_grid(other, 1, False, cache, pendulums=("double",)) == {}
 
 
+def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tmp_path, monkeypatch):
+    regimes = {"nominal": {"start_reserve_n": 50.0}}
+    short = evaluate.GridConfig(agents={}, baselines=("zv",), regimes=regimes, episodes=1, seed=7)
+    longer = evaluate.GridConfig(agents={}, baselines=("zv",), regimes=regimes, episodes=2, seed=7)
+    fresh = evaluate.run_grid(longer, 1, False)
+    earlier = {
+        "command": "t",
+        "commit": "old",
+        "config": evaluate.asdict(short),
+        "cells": evaluate.run_grid(short, 1, False),
+    }
+    played = []
+    real = evaluate.evaluate
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: played.append(a[2:4]) or real(*a, **k))
+    commits: dict[str, str] = {}
+    cells = evaluate.run_grid(longer, 1, False, tmp_path, commits=commits, extend=json.loads(json.dumps(earlier)))
+    assert played == [(1, 8), (1, 8)]  # shield off and on: the second seed only
+    assert commits["single / nominal"].startswith("old (seeds 7-7) + ")
+    for arm in ("off", "on"):
+        got, want = cells["single / nominal"]["zv"][arm], fresh["single / nominal"]["zv"][arm]
+        assert got["records"] == want["records"] and got["episodes"] == 2
+        assert got["success_rate"] == want["success_rate"] and got["mean_time_s"] == pytest.approx(want["mean_time_s"])
+    # the extended block is cached as the longer grid's; a grid with fewer episodes is not extended from it
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
+    assert evaluate.run_grid(longer, 1, False, tmp_path) == json.loads(json.dumps(cells))
+    assert evaluate.run_grid(short, 1, False, tmp_path, pendulums=()) == {}
+
+
+def test_extend_rejects_a_file_that_is_not_a_grid_result(tmp_path, capsys):
+    bad = tmp_path / "x.json"
+    bad.write_text("[1]")
+    with pytest.raises(SystemExit) as exit_:
+        evaluate.main(["--grid", "configs/eval/quick.yaml", "--extend", str(bad), "--out", str(tmp_path)])
+    assert exit_.value.code == 2 and "--extend:" in capsys.readouterr().err
+
+
 LONG_CABLE = "configs/crane/lab_long_cable.yaml"
 
 
