@@ -3,12 +3,12 @@
 # (results/models/ppo_double/seed0) fine-tuned through the batched, recovering shield at
 # its default buffer on 512 fast envs, the learner storing the executed action. Its
 # training buckings are compared with ppo_continued_double.yaml's (the same start and
-# budget without the shield). 1M steps: 76 minutes on one core beside two evaluation
-# workers (223 steps/s, results/models/README.md).
+# budget without the shield). Run at today's shield (held pushes on, the three-wheel
+# step limit); results/models/README.md has its cost and the earlier run's.
 pendulum: double
 fast: true
 shield: true
-shield_pushes: false         # trained before the shield's held pushes (ee2a9bd)
+shield_pushes: true          # the default: the held pushes (ee2a9bd), stated
 shield_threshold_n: 20.0     # the shield's default buffer
 store_executed: true
 shield_recover: true         # the default, stated
