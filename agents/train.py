@@ -2,7 +2,7 @@
 
     python -m agents.train --config configs/train/ppo_residual.yaml [--seed N] [--timesteps T] [--out DIR]
     python -m agents.train --resume RUN_DIR [--timesteps T]
-    python -m agents.train --report RUN_DIR
+    python -m agents.train --report RUN_DIR [RUN_DIR ...] [--plot PNG]
 
 
 Hyperparameters come from the YAML config (:mod:`agents.config`); with ``fast: true``
@@ -20,8 +20,10 @@ Ctrl-C or SIGTERM stops it cleanly: the model so far is saved in the run directo
 appending to ``episodes.csv``, ``evaluations.npz`` and ``command.txt`` (its Monitor logs
 in ``monitor/resume<k>/``; ``summary.json``'s seconds and rate are the resumed part's).
 ``--report`` prints a finished run's training rate and
-the steps and wall time at which its delivery rate first reached 90%. Requires the
-``train`` extra.
+the steps and wall time at which its delivery rate first reached 90% (several runs: a
+list); ``--plot`` draws their learning curves and cumulative training buckings in one
+figure (``agents.plots.learning_curves``: a run through the shield beside its control).
+Requires the ``train`` extra.
 """
 
 from __future__ import annotations
@@ -328,8 +330,15 @@ def main(argv: list[str] | None = None) -> int:
     what.add_argument(
         "--report",
         type=Path,
+        nargs="+",
         metavar="RUN_DIR",
-        help="print how fast a finished run learned (its rate, when its delivery rate first reached 90%%) as JSON",
+        help="print how fast finished runs learned (the rate, when the delivery rate first reached 90%%) as JSON",
+    )
+    parser.add_argument(
+        "--plot",
+        type=Path,
+        metavar="PNG",
+        help="--report: also draw the runs' learning curves and cumulative training buckings here",
     )
     parser.add_argument("--seed", type=int, help="overrides the config's seed")
     parser.add_argument("--timesteps", type=int, help="overrides the config's total_timesteps")
@@ -337,10 +346,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="run directory (default runs/<config name>/seed<N>)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.plot is not None and args.report is None:
+        parser.error("--plot: only with --report")
     if args.report is not None:
-        if not (args.report / "episodes.csv").is_file():
-            parser.error(f"--report: {args.report} is not a run directory (no episodes.csv)")
-        print(json.dumps(report(args.report), indent=1))
+        for run_dir in args.report:
+            if not (run_dir / "episodes.csv").is_file():
+                parser.error(f"--report: {run_dir} is not a run directory (no episodes.csv)")
+        reports = [report(run_dir) for run_dir in args.report]
+        print(json.dumps(reports[0] if len(reports) == 1 else reports, indent=1))
+        if args.plot is not None:
+            from agents.plots import learning_curves
+
+            command = shlex.join(["python", "-m", "agents.train", *(argv if argv is not None else sys.argv[1:])])
+            runs = {f"{d.parent.name}/{d.name}": [d] for d in args.report}
+            print(f"wrote {learning_curves(runs, args.plot, command)}", file=sys.stderr)
         return 0
     if args.resume is not None:
         if not (args.resume / "model.zip").is_file() or not (args.resume / "config.yaml").is_file():

@@ -485,6 +485,24 @@ def test_full_action_training_on_the_fast_env_plays_in_pybullet(tmp_path):
     assert train.report(tmp_path, level=1.01)["training_success_reached_at_steps"] is None
 
 
+def test_report_of_several_runs_counts_each_ones_buckings_and_plots_them(tmp_path, capsys):
+    header = "timesteps,return,length,end,cost,interventions,min_margin_deg\n"
+    ends = {"shielded/seed0": ["delivered"] * 4, "control/seed0": ["delivered", "bucking", "bucking", "time_limit"]}
+    for name, rows in ends.items():
+        run = tmp_path / name
+        run.mkdir(parents=True)
+        lines = [f"{64 * (k + 1)},1.0,10,{end},0.0,0,5.0\n" for k, end in enumerate(rows)]
+        (run / "episodes.csv").write_text(header + "".join(lines))
+    png = tmp_path / "curves.png"
+    assert train.main(["--report", *(str(tmp_path / n) for n in ends), "--plot", str(png)]) == 0
+    reports = json.loads(capsys.readouterr().out)
+    assert [r["training_buckings"] for r in reports] == [0, 2] and [r["training_episodes"] for r in reports] == [4, 4]
+    assert png.stat().st_size > 0
+    with pytest.raises(SystemExit) as exit_:
+        train.main(["--config", "configs/train/ppo_full.yaml", "--plot", str(png)])
+    assert exit_.value.code == 2 and "--plot: only with --report" in capsys.readouterr().err
+
+
 def test_full_action_training_through_the_batched_shield(tmp_path):
     """``fast: true`` with ``shield: true``: training runs through
     ``VectorStabilityShield``, and each env's info carries its shield report as
