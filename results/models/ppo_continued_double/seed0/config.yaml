@@ -4,6 +4,7 @@ shield: false
 shield_threshold_n: 20.0
 store_executed: false
 shield_recover: true
+shield_pushes: true
 residual: none
 residual_scale: 0.5
 residual_actions:
@@ -29,6 +30,7 @@ eval_freq: 250000
 eval_episodes: 64
 checkpoint_freq: 0
 init_from: results/models/ppo_double/seed0
+init_log_std: null
 ppo:
   learning_rate: 0.0003
   n_steps: 64
