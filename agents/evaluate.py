@@ -328,7 +328,8 @@ def run_grid(
     A saved block with fewer episodes (the same first seed), from the cache or from
     ``extend`` (an earlier ``evaluation.json``), is extended: only the seeds it lacks
     are played, appended to its records, and ``commits`` names both commits with their
-    seeds."""
+    seeds; where ``pendulums`` or ``regimes`` leave such a block out, it is returned as it
+    is, with its fewer episodes (``commits``: "... only")."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
     here = commit()
@@ -355,7 +356,12 @@ def run_grid(
             and c.config["episodes"] < cfg.episodes
         ]
         before = max(shorter, key=lambda c: c.config["episodes"], default=None)
+        done = 0 if before is None else before.config["episodes"]
         if (pendulums is not None and pendulum not in pendulums) or (regimes is not None and name not in regimes):
+            if before is not None:  # not run here: the shorter block as it is
+                blocks[key] = before.cells
+                if commits is not None:
+                    commits[key] = f"{before.commit} ({_seeds(cfg.seed, done)} only)"
             continue
         regime = cfg.regimes[name]
         policies: dict[str, tuple[str, ...]] = {
@@ -365,7 +371,6 @@ def run_grid(
             },
             **{b: (b,) for b in cfg.baselines},
         }
-        done = 0 if before is None else before.config["episodes"]
         cells: dict[str, Any] = {}
         for label, specs in policies.items():
             if not specs:  # no model of this agent for this pendulum
@@ -451,9 +456,16 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         )
     for key, cells in data["cells"].items():
         pendulum, name = key.split(" / ")
+        played = next(iter(cells.values()))["off"]["per_seed"][0]["episodes"]
+        fewer = (
+            f" (**{played} episodes per policy and model**, seeds {cfg['seed']}..{cfg['seed'] + played - 1}: "
+            "a block of an earlier, shorter run, not extended)"
+            if played != cfg["episodes"]
+            else ""
+        )
         lines += [
             "",
-            f"## {pendulum} pendulum, {name}: {describe_regime(cfg['regimes'][name])}",
+            f"## {pendulum} pendulum, {name}: {describe_regime(cfg['regimes'][name])}{fewer}",
             "",
             "| policy | shield | episodes | success | bucking | mean time [s] | median time [s] "
             f"| time vs {reference} off, same seeds [s] | return | lowest margin p5 / median [deg] "

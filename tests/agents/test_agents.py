@@ -292,6 +292,14 @@ def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tm
         got, want = cells["single / nominal"]["zv"][arm], fresh["single / nominal"]["zv"][arm]
         assert got["records"] == want["records"] and got["episodes"] == 2
         assert got["success_rate"] == want["success_rate"] and got["mean_time_s"] == pytest.approx(want["mean_time_s"])
+    # a call that leaves the block out returns the earlier one as it is, saying so
+    kept: dict[str, str] = {}
+    as_is = evaluate.run_grid(
+        longer, 1, False, None, pendulums=(), commits=kept, extend=json.loads(json.dumps(earlier))
+    )
+    assert as_is == json.loads(json.dumps(earlier["cells"])) and kept == {"single / nominal": "old (seeds 7-7 only)"}
+    data = {"command": "t", "commit": "new", "block_commits": kept, "config": evaluate.asdict(longer), "cells": as_is}
+    assert "(**1 episodes per policy and model**, seeds 7..7" in evaluate.table(data)
     # the extended block is cached as the longer grid's; a grid with fewer episodes is not extended from it
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
     assert evaluate.run_grid(longer, 1, False, tmp_path) == json.loads(json.dumps(cells))
