@@ -341,8 +341,8 @@ def run_grid(
             data = json.loads(saved_path.read_text())
             candidates.append(_Saved(data["cells"], data.get("config"), data.get("commit", "unknown")))
         if extend is not None and key in extend.get("cells", {}):
-            done = extend.get("block_commits", {}).get(key, extend.get("commit", "unknown"))
-            candidates.append(_Saved(extend["cells"][key], extend.get("config"), done))
+            ran_at = extend.get("block_commits", {}).get(key, extend.get("commit", "unknown"))
+            candidates.append(_Saved(extend["cells"][key], extend.get("config"), ran_at))
         same = [c for c in candidates if _block_key(c.config, pendulum, name) == _block_key(config, pendulum, name)]
         if same:
             blocks[key] = same[0].cells
