@@ -5,8 +5,7 @@
 # runs/eval_cache/grid/ and reused: `--only-pendulum single` and `--only-pendulum double`
 # can run in two processes, and a last call without it writes everything. The committed
 # result ran 100 episodes first and was then extended to 200, playing only the seeds
-# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs);
-# double / ood was not extended (for time) and has 100, as its heading in evaluation.md says.
+# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs).
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
   # the best agents, trained without the shield: fine-tuned with the exploration re-opened
