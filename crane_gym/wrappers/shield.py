@@ -848,6 +848,9 @@ class SafetyFilter:
     ) -> np.ndarray:
         """(N,) ``refused`` of the report: the ``REFUSALS`` of each crane's proposal
         (``pred`` of the proposal first, ``smooth`` (N, backups) its step checks)."""
+        out = np.full(len(passed), "", dtype=f"U{len('+'.join(REFUSALS))}")
+        if passed.all():  # the common step: nothing to name (and the string ops are the cost)
+            return out
         step = ~passed & ~_within_step(proposed[:, None], hold, allowed)[:, 0]
         predicted = ~passed & ~step & smooth.any(axis=1)
         failed = {
@@ -858,7 +861,6 @@ class SafetyFilter:
             "settled": predicted & ~((pred.settled[:, 0] >= keep[:, None]) & smooth).any(axis=1),
         }
         failed["combined"] = predicted & ~(failed["level"] | failed["swing"] | failed["settled"])
-        out = np.full(len(passed), "", dtype=f"U{len('+'.join(REFUSALS))}")
         for name in REFUSALS:
             out = np.char.add(out, np.where(failed[name], name + "+", ""))
         return np.char.rstrip(out, "+")
