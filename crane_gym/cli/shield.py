@@ -15,7 +15,13 @@ from crane_gym.params import PENDULUMS
 
 def cmd_shield_eval(args: argparse.Namespace) -> None:
     from crane_gym.experiments.shield import shield_eval
-    from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+    from crane_gym.wrappers.shield import (
+        DEFAULT_BACKUPS,
+        DEFAULT_PUSHES,
+        DEFAULT_RECOVER,
+        DEFAULT_THRESHOLD_N,
+        backup_names,
+    )
 
     at_least(args.episodes, "--episodes")
     at_least(args.workers, "--workers")
@@ -33,6 +39,7 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         args.workers,
         recover=DEFAULT_RECOVER if args.recover is None else args.recover,
         pushes=DEFAULT_PUSHES if args.pushes is None else args.pushes,
+        backups=backup_names(args.backups or DEFAULT_BACKUPS, "--backups"),
         progress=not args.json,
         fast_envs=args.fast_envs,
     )
@@ -149,6 +156,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--pushes",
         action=argparse.BooleanOptionalAction,
         help="the shield's held pushes, a later switch to the backup (default: on)",
+    )
+    p.add_argument(
+        "--backups",
+        nargs="+",
+        metavar="NAME",
+        help="the shield's backups, gentlest certifying first (names of crane_gym.wrappers.shield.BACKUPS; "
+        "default: DEFAULT_BACKUPS, brake_half brake_full)",
     )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")

@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
+from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit
 from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import (
@@ -34,7 +35,13 @@ from crane_gym.experiments.rollout import (
 )
 from crane_gym.fileio import save_figure, write_text
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import (
+    DEFAULT_BACKUPS,
+    DEFAULT_PUSHES,
+    DEFAULT_RECOVER,
+    DEFAULT_THRESHOLD_N,
+    backup_names,
+)
 
 
 class Job(NamedTuple):
@@ -45,6 +52,7 @@ class Job(NamedTuple):
     seed: int
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery (``SafetyFilter``)
     pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
+    backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``)
 
 
 def run_episode(job: Job) -> Episode:
@@ -53,7 +61,14 @@ def run_episode(job: Job) -> Episode:
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
     env, policy = make(
-        job.policy, job.pendulum, job.threshold_n, kwargs, job.seed, recover=job.recover, pushes=job.pushes
+        job.policy,
+        job.pendulum,
+        job.threshold_n,
+        kwargs,
+        job.seed,
+        recover=job.recover,
+        pushes=job.pushes,
+        backups=job.backups,
     )
     try:
         return play(env, policy, job.seed)
@@ -80,6 +95,7 @@ def fast_arm(
     num_envs: int = 256,
     progress: bool = True,
     pushes: bool = DEFAULT_PUSHES,
+    backups: tuple[str, ...] = DEFAULT_BACKUPS,
 ) -> list[Episode]:
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
@@ -94,7 +110,7 @@ def fast_arm(
         num_envs=min(num_envs, len(seeds)), autoreset=False, pendulum=pendulum, **kwargs
     )
     if threshold_n is not None:
-        envs = VectorStabilityShield(envs, threshold_n, recover=recover, pushes=pushes)
+        envs = VectorStabilityShield(envs, threshold_n, recover=recover, pushes=pushes, backups=backups)
     name = "unshielded" if threshold_n is None else "shielded"
     return play_vector(envs, vector(policy, envs), seeds, f"fast {name} {pendulum} {policy}", progress)
 
@@ -111,9 +127,10 @@ def shield_eval(
     recover: bool = DEFAULT_RECOVER,
     fast_envs: int | None = None,
     pushes: bool = DEFAULT_PUSHES,
+    backups: tuple[str, ...] = DEFAULT_BACKUPS,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
-    ``pushes``: with its recovery, its held pushes): each arm's summary and records,
+    ``pushes``, ``backups``: with its recovery, its held pushes, those backups): each arm's summary and records,
     ``shield_time_cost`` (:func:`time_cost`) and ``kept_deliveries``. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
     process, ``workers`` unused), else in PyBullet."""
@@ -123,13 +140,13 @@ def shield_eval(
     for name, threshold in (("unshielded", None), ("shielded", threshold_n)):
         if fast_envs is not None:
             arms[name] = fast_arm(
-                pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes
+                pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes, backups
             )
             continue
-        jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover, pushes) for s in seeds]
+        jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover, pushes, backups) for s in seeds]
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
-    result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes)
+    result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes, backups=list(backups))
     result["shield_time_cost"] = time_cost(arms["unshielded"], arms["shielded"], threshold_n)
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)
     return result
@@ -275,6 +292,7 @@ class EvalConfig:
     threshold_n: float = DEFAULT_THRESHOLD_N
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
     pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
+    backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
     #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
     fast_envs: int | None = None
     #: None, or other runs' ``shield_eval.json`` (a path or a list: the same cells on the
@@ -286,6 +304,10 @@ class EvalConfig:
         for name in ("recover", "pushes"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
+        try:
+            object.__setattr__(self, "backups", backup_names(self.backups))
+        except UserError as exc:
+            raise ConfigError("backups", str(exc).split(": ", 1)[1]) from None
         if self.fast_envs is not None:
             as_int(self.fast_envs, "fast_envs")
         models_only = isinstance(self.policies, (list, tuple)) and not self.policies and self.models
@@ -395,9 +417,12 @@ def calibrate(cfg: CalibrationConfig, workers: int = 2, progress: bool = True) -
 
 def _cell_key(config: dict[str, Any], name: str) -> dict[str, Any]:
     """What a cell's result depends on: the config but its list of cells and ``against``
-    (the seeds, payloads, buffer, recovery, pushes, simulator), and the cell itself."""
+    (the seeds, payloads, buffer, recovery, pushes, backups, simulator), and the cell itself."""
     drop = ("policies", "pendulums", "models", "against")
-    return {**{k: v for k, v in config.items() if k not in drop}, "cell": name}
+    key = {k: v for k, v in config.items() if k not in drop}
+    if tuple(key.get("backups", DEFAULT_BACKUPS)) == DEFAULT_BACKUPS:
+        key.pop("backups", None)  # the key of a cell saved before there was a choice
+    return {**key, "cell": name}
 
 
 def evaluate_all(
@@ -442,6 +467,7 @@ def evaluate_all(
             cfg.recover,
             cfg.fast_envs,
             cfg.pushes,
+            cfg.backups,
         )
         commits[name] = commit
         if saved is not None:
@@ -459,6 +485,8 @@ def evaluate_all(
         data["cell_commits"] = commits
     write_text(out_dir / "shield_eval.json", json.dumps(data, indent=1) + "\n")
     recovery = (", with" if cfg.recover else ", without") + " recovery" + ("" if cfg.pushes else ", without pushes")
+    if cfg.backups != DEFAULT_BACKUPS:
+        recovery += ", backups " + ", ".join(cfg.backups)
     where = "PyBullet" if cfg.fast_envs is None else f"the fast env (reduced model), {cfg.fast_envs} envs at a time"
     rows = [
         f"Generated by `{command}` at `{commit}`: {where}, payload {cfg.payload_mass[0]:g}-{cfg.payload_mass[1]:g} kg, "

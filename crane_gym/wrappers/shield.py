@@ -161,6 +161,7 @@ why it matters).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
@@ -235,10 +236,11 @@ THREE_WHEEL_MASS_KG = 1.2
 BACKUP_JERK = 3.0
 #: Control steps between the rollout's samples after the first step.
 STRIDE = 2
-#: The backups: name and the fraction of the acceleration limits each brakes with.
-BACKUPS: dict[str, float] = {"brake_half": 0.5, "brake_full": 1.0}
-_FRACTIONS = np.array(list(BACKUPS.values()))
-_NAMES = (*BACKUPS, "")  # index -1: none
+#: The backups a filter may use: name and the fraction of the acceleration limits each
+#: brakes with (``backups``, module docstring).
+BACKUPS: dict[str, float] = {"brake_quarter": 0.25, "brake_half": 0.5, "brake_full": 1.0}
+#: The backups a filter uses by default (``backups``).
+DEFAULT_BACKUPS = ("brake_half", "brake_full")
 _SCALES = (0.75, 0.5, 0.25)
 #: With ``recover``: the recovery candidates slew and luff up the gradient of the reserve
 #: at rest toward these fractions of the rate limits (braking the base), each reached from
@@ -265,6 +267,19 @@ DEFAULT_PUSHES = True
 #: With ``pushes``: the switch times [control steps] of the pushes, each driving the base,
 #: the slew or the luff alone (either sign) before its backup brakes.
 PUSH_STEPS = (5, 9, 13)
+
+
+def backup_names(backups: Any, field: str = "backups") -> tuple[str, ...]:
+    """``backups`` checked (names of ``BACKUPS``, at least one, no repeats) and ordered
+    gentlest first; a bad one is a ``UserError`` naming ``field``."""
+    if isinstance(backups, str) or not isinstance(backups, (list, tuple)) or not backups:
+        raise UserError(f"{field}: expected a non-empty list of {', '.join(BACKUPS)}, got {backups!r}")
+    for name in backups:
+        if name not in BACKUPS:
+            raise UserError(f"{field}: unknown backup {name!r} (expected {', '.join(BACKUPS)})")
+    if len(set(backups)) != len(backups):
+        raise UserError(f"{field}: a backup is listed twice: {list(backups)!r}")
+    return tuple(sorted(backups, key=BACKUPS.__getitem__))
 
 
 def _rates(s: Any) -> np.ndarray:
@@ -410,6 +425,7 @@ class SafetyFilter:
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
+        backups: Sequence[str] = DEFAULT_BACKUPS,
     ) -> None:
         for name, flag in (("recover", recover), ("pushes", pushes)):
             if not isinstance(flag, bool):
@@ -423,9 +439,13 @@ class SafetyFilter:
         self.params, self.limits, self.dt = params, limits, dt
         self.threshold_n, self.recovery_fraction = float(threshold_n), float(recovery_fraction)
         self.recover, self.pushes = recover, pushes
+        #: the backups used, gentlest first (the report's ``backup`` names the first that certifies)
+        self.backups = backup_names(backups)
+        self.fractions = np.array([BACKUPS[b] for b in self.backups])
+        self._names = np.array([*self.backups, ""])  # index -1: none
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
-        self._plan = np.full(1, -1)  # per crane: index into BACKUPS of its certified plan, -1: none
+        self._plan = np.full(1, -1)  # per crane: index into self.backups of its certified plan, -1: none
         self._held = np.zeros((1, 4))  # per crane: the action its certified plan holds before the switch
         self._left = np.zeros(1, dtype=int)  # per crane: control steps it still holds it (0: switched)
         self._excursion = np.zeros(1)  # per crane: the remembered unmodelled excursion [N]
@@ -824,7 +844,7 @@ class SafetyFilter:
             "predicted_reserve_n": predicted,
             "predicted_margin_deg": np.degrees(predicted_margin),
             "infeasible": infeasible,
-            "backup": np.array(_NAMES)[used],
+            "backup": self._names[used],
             "switch_time_s": switch,
             "replay": replay,
             "level_n": level,
@@ -874,9 +894,9 @@ class SafetyFilter:
         predicted (the others: reserves -inf, swing +inf), over the horizon of all of
         them, so a plan's prediction does not depend on the mask."""
         n, c, _ = candidates.shape
-        k = len(BACKUPS)
+        k = len(self.fractions)
         rows = np.repeat(candidates.reshape(-1, 4), k, axis=0) * self.scale
-        braking = np.tile(_FRACTIONS, n * c)
+        braking = np.tile(self.fractions, n * c)
         crane = np.repeat(np.arange(n), c * k)
         hold = self.dt * np.repeat(np.broadcast_to(1.0 if holds is None else holds, (n, c)).reshape(-1), k)
         if mask is None:
@@ -919,7 +939,7 @@ class SafetyFilter:
         caps = np.array([lim.speed_max, np.inf, lim.slew_rate_max, lim.luff_rate_max])
         steps = np.broadcast_to(1.0 if holds is None else np.asarray(holds, dtype=float), candidates.shape[:2])
         after = np.clip(rates + candidates * self.scale * self.dt * steps[..., None], -caps, caps)  # at the switch
-        jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in _FRACTIONS]
+        jumps = [np.abs(self._braking(after, f) - candidates).max(axis=2) for f in self.fractions]
         first = _within_step(candidates, hold, allowed)
         to_backup = np.stack(jumps, axis=2) <= BACKUP_JERK * allowed[:, None, None] + 1e-9
         return first[..., None] & to_backup
@@ -948,7 +968,7 @@ class SafetyFilter:
         push flag (a push candidate executed), and the action the executed
         plan holds and the steps it still holds it after this one."""
         n = s.n
-        brakes = [self.braking_action(s, np.full(n, f)) for f in _FRACTIONS]
+        brakes = [self.braking_action(s, np.full(n, f)) for f in self.fractions]
         zeroed = [proposed * (np.arange(4) != j) for j in range(4)]
         reached = [hold + np.clip(proposed - hold, -j, j) for j in (*_JERKS, allowed[:, None])]
         first_brake = 1 + len(_SCALES) + len(zeroed)  # where the brakes are among the candidates
@@ -1121,13 +1141,16 @@ class StabilityShield(gym.Wrapper):
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
+        backups: Sequence[str] = DEFAULT_BACKUPS,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not isinstance(base, ShieldableEnv):
             raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
         self.base: ShieldableEnv = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes)
+        self.shield = SafetyFilter(
+            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups
+        )
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
         self.shield.reset()
@@ -1170,13 +1193,16 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
         recovery_fraction: float = DEFAULT_RECOVERY_FRACTION,
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
+        backups: Sequence[str] = DEFAULT_BACKUPS,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
         if not all(hasattr(base, name) for name in ("crane", "params", "limits", "dt")):
             raise TypeError(f"VectorStabilityShield needs the fast crane vector env, got {type(base).__name__}")
         self.base = base
-        self.shield = SafetyFilter(base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes)
+        self.shield = SafetyFilter(
+            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups
+        )
         self.shield.reset_size(self.num_envs)
         self._ended = np.zeros(self.num_envs, dtype=bool)
 
