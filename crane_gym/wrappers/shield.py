@@ -69,7 +69,7 @@ candidates and backups, all in one set of numpy calls):
 
 * **Driven motion** (``_rollout``): the action's accelerations for one step (a push:
   to its switch), then the backup: base, slew and luff decelerating toward rest at a fraction of their limits
-  (``BACKUPS``: half and full), steering held, sampled every ``STRIDE`` control steps
+  (``backups``, by default half and full: ``DEFAULT_BACKUPS``), steering held, sampled every ``STRIDE`` control steps
   until all are at rest and one swing period longer (the slowest of the batch's
   payloads; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
   rigid-body kinematics of ``dynamics.drive``.
@@ -141,6 +141,16 @@ certified only if its whole plan keeps the level and the barriers. A certified p
 the plan the filter replays (gatekeeper-style): while it still holds its action, a step
 where nothing new certifies goes on with it (``replay``), and only at its switch does
 the replay brake. ``push`` in the report: a push was executed.
+
+**A gentler backup** (``backups``; the default ``DEFAULT_BACKUPS`` brakes at half and full
+limits, ``BACKUPS`` also has a quarter): a plan must switch to its backup within
+``BACKUP_JERK`` times the step limit, and with a heavy payload near the buffer the step
+limit is at its floor (0.1), so a plan that accelerates a moving crane on to half braking
+jumps by more than that and is refused (``backup_step``): such a crane may only creep, and
+a full-action agent's heavy-payload start was held at its start pose for a whole
+episode. Braking at a quarter of the limits is a smaller switch (and a smaller kick on the
+springs), over a longer rollout; it is tried first (the gentlest), and the report's
+``backup`` names it where it certifies (results/shield/README.md, ``quarter_*``).
 
 **Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
 stress evaluation): the candidates also include slewing and luffing up
@@ -396,7 +406,7 @@ class ShieldReport:
     predicted_reserve_n: float  #: worst holding-load reserve of the executed action (its best backup)
     predicted_margin_deg: float  #: worst force-angle margin of the executed action
     infeasible: bool  #: nothing certified and no plan to replay: the most stable candidate was executed
-    backup: str  #: the backup of the executed plan (``BACKUPS``; "" when infeasible)
+    backup: str  #: the backup of the executed plan (a name of ``backups``; "" when infeasible)
     #: when that backup takes over: one control step, a push's switch time (a push
     #: replayed: the time left to it), 0 for a replayed backup
     switch_time_s: float

@@ -256,6 +256,11 @@ def test_shield_eval_cli(capsys):
     assert result["shielded"]["pushes"]  # the default
     assert main([*argv, "--no-pushes", "--episodes", "1"]) == 0
     assert not json.loads(capsys.readouterr().out)["shielded"]["pushes"]
+    assert result["shielded"]["backups"] == ["brake_half", "brake_full"]  # the default
+    assert main([*argv, "--backups", "brake_full", "brake_quarter", "--episodes", "1"]) == 0
+    assert json.loads(capsys.readouterr().out)["shielded"]["backups"] == ["brake_quarter", "brake_full"]
+    assert main([*argv, "--backups", "brake_eighth"]) == 2
+    assert "--backups" in capsys.readouterr().err
     assert main([*argv, "--fast-envs", "0"]) == 2
     assert main(["shield-eval", "--policy", "zv", "--fast-envs", "2"]) == 2  # a planner per env: PyBullet only
     assert main([*argv, "--fast-envs", "2"]) == 0  # the fast env: the same report
@@ -544,28 +549,35 @@ def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
                 assert bound > sampled - 10.0, (alpha, beta, amplitude, bound, sampled)
 
 
-def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees():
+@pytest.mark.parametrize("backups", [("brake_half", "brake_full"), tuple(BACKUPS)], ids=["default", "all"])
+def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
     """filter_batch over several cranes = filter on each; the fast vector env's shield
-    filters its envs as the single-crane filter does on the same states."""
+    filters its envs as the single-crane filter does on the same states (with the default
+    backups and with all of them)."""
     from crane_gym.wrappers import SafetyFilter, VectorStabilityShield
 
     envs = VectorStabilityShield(
         gymnasium.make_vec(
             "MobileBoomCraneFast-v0", num_envs=5, vectorization_mode="vector_entry_point", payload_mass_range=(1.5, 2.5)
-        )
+        ),
+        backups=backups,
     )
     envs.reset(seed=7)
     rng = np.random.default_rng(0)
     for _ in range(15):
         *_, info = envs.step(rng.uniform(-1, 1, (5, 4)))
     state, actions = envs.state(), rng.uniform(-1, 1, (5, 4))
-    batch = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt)
+    batch = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt, backups=backups)
     executed, report = batch.filter_batch(state, actions)
     for i in range(5):
-        one = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt)
+        one = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt, backups=backups)
         e, r = one.filter_batch(state.take(np.array([i])), actions[i : i + 1])
         np.testing.assert_allclose(e[0], executed[i], atol=1e-9)
-        assert r["predicted_reserve_n"][0] == pytest.approx(report["predicted_reserve_n"][i], abs=1e-6)
+        # the batch's horizon is its slowest crane's, sampled on the same grid: a superset
+        # of one crane's samples, so its worst reserve is at most that crane's alone (a
+        # longer brake, the quarter's, reaches past the min of some cranes: by 3e-5 N here)
+        one_reserve, batch_reserve = r["predicted_reserve_n"][0], report["predicted_reserve_n"][i]
+        assert batch_reserve <= one_reserve + 1e-9 and one_reserve - batch_reserve < 1e-3
         assert r["backup"][0] == report["backup"][i]
     assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (5,)
     with pytest.raises(ValueError, match="actions"):
@@ -676,7 +688,7 @@ def test_a_replay_compares_the_brakes_sustained(monkeypatch):
     full brake off step after step."""
     shield, state, mass = _replaying(monkeypatch)
     predict = shield._predict
-    half, full = list(BACKUPS).index("brake_half"), list(BACKUPS).index("brake_full")
+    half, full = shield.backups.index("brake_half"), shield.backups.index("brake_full")
 
     def set_brakes(s, candidates, mask=None, holds=None):
         pred = predict(s, candidates, mask, holds)
@@ -991,3 +1003,44 @@ def test_a_push_predicted_less_safe_than_braking_now_is_not_replayed(monkeypatch
     executed, report = shield.filter(base.crane_state(), base.payload_mass, np.ones(4))
     assert report.replay and report.switch_time_s == 0.0 and report.predicted_reserve_n > -100.0
     assert not np.array_equal(executed, pushed)
+
+
+@pytest.mark.parametrize("backups", [["brake_eighth"], [], "brake_half", ["brake_half", "brake_half"]])
+def test_bad_backups_are_rejected(backups):
+    from crane_gym.configio import ConfigError
+    from crane_gym.experiments.shield import EvalConfig
+
+    with pytest.raises(ValueError, match="backups"):
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), backups=backups)
+    with pytest.raises(ConfigError) as err:
+        EvalConfig(backups=backups)
+    assert err.value.field == "backups"
+
+
+def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch):
+    """Driving on at a small acceleration with the step limit at its floor (0.1): the
+    switch to half braking jumps the action by more than BACKUP_JERK times the limit, so
+    the default backups refuse it (``backup_step``); braking at a quarter of the limits
+    is within it, and it passes with that backup. Listed in any order, the backups are
+    tried gentlest first."""
+    from crane_gym.wrappers import SafetyFilter
+    from crane_gym.wrappers import shield as module
+
+    monkeypatch.setattr(module, "JERK_N_PER_KG", 1e6)  # the step limit at its floor, 0.1
+    env = gymnasium.make("MobileBoomCrane-v0")
+    env.reset(seed=0, options=SIDE["single"])
+    drive = np.array([0.05, 0.0, 0.0, 0.0])
+    for _ in range(6):
+        env.step(drive.astype(np.float32))
+    base = env.unwrapped
+    s = ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False)
+    reports = {}
+    for name, backups in (("default", module.DEFAULT_BACKUPS), ("quarter", ["brake_full", "brake_quarter"])):
+        shield = SafetyFilter(base.params, base.limits, base.dt, backups=backups)
+        assert shield.backups[0] == ("brake_half" if name == "default" else "brake_quarter")
+        half = shield.braking_action(s, np.full(1, BACKUPS["brake_half"]))[0]
+        assert np.abs(half - drive).max() > module.BACKUP_JERK * shield.step_limit(s)[0]  # the half brake's jump
+        _, reports[name] = shield.filter_batch(s, drive[None])
+    assert reports["default"]["intervened"][0] and reports["default"]["refused"][0] == "backup_step"
+    assert not reports["quarter"]["intervened"][0] and reports["quarter"]["backup"][0] == "brake_quarter"
+    env.close()
