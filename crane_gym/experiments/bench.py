@@ -126,6 +126,7 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
     shielded = {}
     if shield:
         from crane_gym.wrappers import StabilityShield
+        from crane_gym.wrappers.shield import BACKUPS
 
         shielded_env = StabilityShield(gymnasium.make(env_id))
         shielded_rate, interventions = _env_rate(shielded_env, actions, repeat)
@@ -136,12 +137,19 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
         without = StabilityShield(gymnasium.make(env_id), pushes=False)
         without_rate, _ = _env_rate(without, actions, repeat)
         without.close()
+        every = StabilityShield(gymnasium.make(env_id), backups=tuple(BACKUPS))
+        every_rate, every_interventions = _env_rate(every, actions, repeat)
+        every.close()
         shielded = {
             "shielded_env_steps_per_s": shielded_rate,
             "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
             # the same shield without its held pushes (``pushes``), timed in this run
             "shielded_env_steps_per_s_without_pushes": without_rate,
             "shield_overhead_of_env_step_without_pushes": env_rate / without_rate - 1.0,
+            # the same shield with every backup of ``BACKUPS`` (the quarter brake too)
+            "shielded_env_steps_per_s_every_backup": every_rate,
+            "shield_overhead_of_env_step_every_backup": env_rate / every_rate - 1.0,
+            "shield_interventions_per_step_every_backup": every_interventions,
             "shield_interventions_per_step": interventions,
             "shield_predict_one_action_us": 1e6 * _best(lambda: predict(state, mass, actions[0]), 20, repeat),
             "shield_predict_81_actions_us": 1e6 * _best(lambda: predict(state, mass, grid), 5, repeat),
