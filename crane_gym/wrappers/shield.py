@@ -150,7 +150,8 @@ jumps by more than that and is refused (``backup_step``): such a crane may only 
 a full-action agent's heavy-payload start was held at its start pose for a whole
 episode. Braking at a quarter of the limits is a smaller switch (and a smaller kick on the
 springs), over a longer rollout; it is tried first (the gentlest), and the report's
-``backup`` names it where it certifies (results/shield/README.md, ``quarter_*``).
+``backup`` names it where it certifies (results/shield/README.md, ``quarter_*``). It is
+never replayed blind: a replay brakes at ``REPLAY_MIN_FRACTION`` or harder.
 
 **Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
 stress evaluation): the candidates also include slewing and luffing up
@@ -251,6 +252,12 @@ STRIDE = 2
 BACKUPS: dict[str, float] = {"brake_quarter": 0.25, "brake_half": 0.5, "brake_full": 1.0}
 #: The backups a filter uses by default (``backups``).
 DEFAULT_BACKUPS = ("brake_half", "brake_full")
+#: A replay (nothing certified) brakes at no less than this fraction of the limits, where
+#: the filter has such a backup: with every plan predicted unsafe the brakes tie and the
+#: nearest to the last action is replayed, and with the quarter brake among the backups
+#: that let a crane slewing toward tipping run on into it (double pendulum, aggressive,
+#: heavy seed 100223), where half braking stops it upright (results/shield/README.md).
+REPLAY_MIN_FRACTION = 0.5
 _SCALES = (0.75, 0.5, 0.25)
 #: With ``recover``: the recovery candidates slew and luff up the gradient of the reserve
 #: at rest toward these fractions of the rate limits (braking the base), each reached from
@@ -1041,6 +1048,8 @@ class SafetyFilter:
         continuing = replay & going
         braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
         jump = np.abs(braking - hold[:, None]).max(axis=2)
+        replayable = self.fractions >= REPLAY_MIN_FRACTION
+        safest = np.where(replayable | ~replayable.any(), safest, -np.inf)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)
         plan = np.where(replay & ~continuing, fraction, np.maximum(plan, 0))

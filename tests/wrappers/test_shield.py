@@ -1044,3 +1044,33 @@ def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch)
     assert reports["default"]["intervened"][0] and reports["default"]["refused"][0] == "backup_step"
     assert not reports["quarter"]["intervened"][0] and reports["quarter"]["backup"][0] == "brake_quarter"
     env.close()
+
+
+def test_a_replay_with_the_quarter_brake_brakes_at_half_or_harder():
+    """Heavy seed 100223, double pendulum, the aggressive policy, the quarter brake among
+    the backups: from step 44 nothing certifies and every brake is predicted alike, and
+    replaying the quarter brake (the nearest to the last action) let the slewing crane run
+    on until it bucked at step 82. A replay brakes at REPLAY_MIN_FRACTION or harder: it
+    stays upright."""
+    from crane_gym.experiments.policies import make
+    from crane_gym.experiments.rollout import play
+    from crane_gym.wrappers.shield import REPLAY_MIN_FRACTION
+
+    env, policy = make("aggressive", "double", 20.0, {"payload_mass_range": (1.5, 2.5)}, 100223, backups=tuple(BACKUPS))
+    fractions, replays = [], 0
+    step = env.step
+
+    def watched(action):
+        nonlocal replays
+        out = step(action)
+        report = out[-1]["shield"]
+        if report["replay"] and report["switch_time_s"] == 0.0:
+            replays += 1
+            fractions.append(BACKUPS[report["backup"]])
+        return out
+
+    env.step = watched
+    episode = play(env, policy, 100223, max_steps=100)
+    env.close()
+    assert episode.outcome != "bucking" and episode.min_reserve_n > 5.0
+    assert replays > 10 and min(fractions) >= REPLAY_MIN_FRACTION
