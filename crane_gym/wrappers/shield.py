@@ -292,7 +292,7 @@ def backup_names(backups: Any, field: str = "backups") -> tuple[str, ...]:
     if isinstance(backups, str) or not isinstance(backups, (list, tuple)) or not backups:
         raise UserError(f"{field}: expected a non-empty list of {', '.join(BACKUPS)}, got {backups!r}")
     for name in backups:
-        if name not in BACKUPS:
+        if not isinstance(name, str) or name not in BACKUPS:
             raise UserError(f"{field}: unknown backup {name!r} (expected {', '.join(BACKUPS)})")
     if len(set(backups)) != len(backups):
         raise UserError(f"{field}: a backup is listed twice: {list(backups)!r}")

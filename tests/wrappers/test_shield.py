@@ -1005,7 +1005,9 @@ def test_a_push_predicted_less_safe_than_braking_now_is_not_replayed(monkeypatch
     assert not np.array_equal(executed, pushed)
 
 
-@pytest.mark.parametrize("backups", [["brake_eighth"], [], "brake_half", ["brake_half", "brake_half"]])
+@pytest.mark.parametrize(
+    "backups", [["brake_eighth"], [], "brake_half", ["brake_half", "brake_half"], [["brake_half"]]]
+)
 def test_bad_backups_are_rejected(backups):
     from crane_gym.configio import ConfigError
     from crane_gym.experiments.shield import EvalConfig
