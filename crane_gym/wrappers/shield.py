@@ -460,6 +460,8 @@ class SafetyFilter:
         self.backups = backup_names(backups)
         self.fractions = np.array([BACKUPS[b] for b in self.backups])
         self._names = np.array([*self.backups, ""])  # index -1: none
+        replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes (all, where none is that hard)
+        self._replayable = replayable if replayable.any() else np.ones_like(replayable)
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
         self._plan = np.full(1, -1)  # per crane: index into self.backups of its certified plan, -1: none
@@ -1048,8 +1050,7 @@ class SafetyFilter:
         continuing = replay & going
         braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
         jump = np.abs(braking - hold[:, None]).max(axis=2)
-        replayable = self.fractions >= REPLAY_MIN_FRACTION
-        safest = np.where(replayable | ~replayable.any(), safest, -np.inf)
+        safest = np.where(self._replayable, safest, -np.inf)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)
         plan = np.where(replay & ~continuing, fraction, np.maximum(plan, 0))

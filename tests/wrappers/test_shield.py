@@ -578,6 +578,8 @@ def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
         # longer brake, the quarter's, reaches past the min of some cranes: by 3e-5 N here)
         one_reserve, batch_reserve = r["predicted_reserve_n"][0], report["predicted_reserve_n"][i]
         assert batch_reserve <= one_reserve + 1e-9 and one_reserve - batch_reserve < 1e-3
+        if backups == ("brake_half", "brake_full"):  # here the horizons reach the same worst sample
+            assert one_reserve == pytest.approx(batch_reserve, abs=1e-6)
         assert r["backup"][0] == report["backup"][i]
     assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (5,)
     with pytest.raises(ValueError, match="actions"):
