@@ -151,7 +151,8 @@ a full-action agent's heavy-payload start was held at its start pose for a whole
 episode. Braking at a quarter of the limits is a smaller switch (and a smaller kick on the
 springs), over a longer rollout; it is tried first (the gentlest), and the report's
 ``backup`` names it where it certifies (results/shield/README.md, ``quarter_*``). It is
-never replayed blind: a replay brakes at ``REPLAY_MIN_FRACTION`` or harder.
+replayed only where it is predicted to keep the crane on its wheels: otherwise a replay
+brakes at ``REPLAY_MIN_FRACTION`` or harder.
 
 **Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
 stress evaluation): the candidates also include slewing and luffing up
@@ -253,10 +254,14 @@ BACKUPS: dict[str, float] = {"brake_quarter": 0.25, "brake_half": 0.5, "brake_fu
 #: The backups a filter uses by default (``backups``).
 DEFAULT_BACKUPS = ("brake_half", "brake_full")
 #: A replay (nothing certified) brakes at no less than this fraction of the limits, where
-#: the filter has such a backup: with every plan predicted unsafe the brakes tie and the
-#: nearest to the last action is replayed, and with the quarter brake among the backups
-#: that let a crane slewing toward tipping run on into it (double pendulum, aggressive,
-#: heavy seed 100223), where half braking stops it upright (results/shield/README.md).
+#: the filter has such a backup, unless a gentler brake is predicted to keep the crane on
+#: its wheels (a reserve of at least ``FLOOR_N``). With every brake predicted to tip, the
+#: ranking means little (the model is past a lifted wheel): replaying the quarter brake,
+#: predicted 5 N less unsafe than half braking, let a crane slewing toward tipping run on
+#: into it (double pendulum, aggressive, heavy seed 100223), where half braking stops it
+#: upright. But forced to half braking where the quarter brake was predicted to keep
+#: 21.6 N (half braking -24.8 N), a crane driving fast toward its target pitched over
+#: (single pendulum, aggressive, heavy seed 100291; results/shield/README.md).
 REPLAY_MIN_FRACTION = 0.5
 _SCALES = (0.75, 0.5, 0.25)
 #: With ``recover``: the recovery candidates slew and luff up the gradient of the reserve
@@ -460,7 +465,7 @@ class SafetyFilter:
         self.backups = backup_names(backups)
         self.fractions = np.array([BACKUPS[b] for b in self.backups])
         self._names = np.array([*self.backups, ""])  # index -1: none
-        replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes (all, where none is that hard)
+        replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes, and gentler ones predicted upright
         self._replayable = replayable if replayable.any() else np.ones_like(replayable)
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
@@ -1050,7 +1055,10 @@ class SafetyFilter:
         continuing = replay & going
         braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
         jump = np.abs(braking - hold[:, None]).max(axis=2)
-        safest = np.where(self._replayable, safest, -np.inf)
+        # a brake gentler than REPLAY_MIN_FRACTION only where it is predicted to keep the
+        # crane on its wheels (FLOOR_N): among brakes all predicted to tip the ranking means little
+        eligible = self._replayable | (safest >= FLOOR_N)
+        safest = np.where(eligible, safest, -np.inf)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)
         plan = np.where(replay & ~continuing, fraction, np.maximum(plan, 0))

@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import math
+from typing import Any
 
 import gymnasium
 import numpy as np
@@ -1050,31 +1051,51 @@ def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch)
     env.close()
 
 
-def test_a_replay_with_the_quarter_brake_brakes_at_half_or_harder():
-    """Heavy seed 100223, double pendulum, the aggressive policy, the quarter brake among
-    the backups: from step 44 nothing certifies and every brake is predicted alike, and
-    replaying the quarter brake (the nearest to the last action) let the slewing crane run
-    on until it bucked at step 82. A replay brakes at REPLAY_MIN_FRACTION or harder: it
-    stays upright."""
+def _replays(backups_seed_steps: tuple[str, int, int]) -> tuple[Any, list[tuple[float, float]]]:
+    """The aggressive policy's heavy episode (pendulum, seed, steps) through a shield with
+    every backup: the episode and each replay's brake (fraction, predicted reserve)."""
     from crane_gym.experiments.policies import make
     from crane_gym.experiments.rollout import play
-    from crane_gym.wrappers.shield import REPLAY_MIN_FRACTION
 
-    env, policy = make("aggressive", "double", 20.0, {"payload_mass_range": (1.5, 2.5)}, 100223, backups=tuple(BACKUPS))
-    fractions, replays = [], 0
+    pendulum, seed, steps = backups_seed_steps
+    env, policy = make("aggressive", pendulum, 20.0, {"payload_mass_range": (1.5, 2.5)}, seed, backups=tuple(BACKUPS))
+    replays = []
     step = env.step
 
     def watched(action):
-        nonlocal replays
         out = step(action)
         report = out[-1]["shield"]
         if report["replay"] and report["switch_time_s"] == 0.0:
-            replays += 1
-            fractions.append(BACKUPS[report["backup"]])
+            replays.append((BACKUPS[report["backup"]], report["predicted_reserve_n"]))
         return out
 
     env.step = watched
-    episode = play(env, policy, 100223, max_steps=100)
+    episode = play(env, policy, seed, max_steps=steps)
     env.close()
+    return episode, replays
+
+
+def test_a_replay_with_the_quarter_brake_brakes_at_half_or_harder_where_it_would_tip():
+    """Heavy seed 100223, double pendulum, the aggressive policy, the quarter brake among
+    the backups: from step 44 nothing certifies and every brake is predicted to tip (the
+    quarter about 5 N less), and replaying the quarter brake let the slewing crane run on
+    until it bucked at step 82. A brake gentler than REPLAY_MIN_FRACTION is replayed only
+    where predicted upright (FLOOR_N): the crane stays upright."""
+    from crane_gym.wrappers.shield import FLOOR_N, REPLAY_MIN_FRACTION
+
+    episode, replays = _replays(("double", 100223, 100))
     assert episode.outcome != "bucking" and episode.min_reserve_n > 5.0
-    assert replays > 10 and min(fractions) >= REPLAY_MIN_FRACTION
+    assert sum(f >= REPLAY_MIN_FRACTION for f, _ in replays) > 10
+    assert all(r >= FLOOR_N for f, r in replays if f < REPLAY_MIN_FRACTION)
+
+
+def test_a_replay_brakes_gently_where_only_the_gentle_brake_is_predicted_upright():
+    """Heavy seed 100291, single pendulum, the aggressive policy driving fast toward its
+    target, the quarter brake among the backups: at step 256 nothing certifies, the
+    quarter brake is predicted to keep 21.6 N and half braking -24.8 N. Replaying half
+    braking there pitched the crane over at step 283; the quarter brake keeps it upright."""
+    from crane_gym.wrappers.shield import REPLAY_MIN_FRACTION
+
+    episode, replays = _replays(("single", 100291, 300))
+    assert episode.outcome != "bucking"
+    assert any(f < REPLAY_MIN_FRACTION for f, _ in replays)
