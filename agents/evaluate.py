@@ -57,7 +57,7 @@ from crane_gym.experiments.rollout import (
 from crane_gym.experiments.shield import kept_deliveries, time_cost
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_THRESHOLD_N, backup_names
 
 #: The named policies a grid's ``baselines`` or ``--policy`` may give.
 POLICIES = NAMES
@@ -74,6 +74,7 @@ class EpisodeJob(NamedTuple):
     seed: int
     model: int = 0  #: which of the policy's models (the record's ``model``)
     crane: str | None = None  #: the simulated crane's YAML (None: the lab crane); planners plan for the lab crane
+    backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``)
 
 
 def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
@@ -92,7 +93,7 @@ def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
     plan = CraneParams() if job.crane is not None else None
-    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed, plan)
+    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed, plan, backups=job.backups)
 
 
 def run_episode(job: EpisodeJob) -> Episode:
@@ -116,11 +117,12 @@ def evaluate(
     progress: bool = True,
     model: int = 0,
     crane: str | None = None,
+    backups: tuple[str, ...] = DEFAULT_BACKUPS,
 ) -> list[Episode]:
     """Episodes of ``policy`` on seeds ``seed .. seed + episodes - 1`` (``crane``: the
-    simulated crane's YAML, see :class:`EpisodeJob`)."""
+    simulated crane's YAML; ``backups``: the shield's; see :class:`EpisodeJob`)."""
     jobs = [
-        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model, crane)
+        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model, crane, backups)
         for s in range(seed, seed + episodes)
     ]
     arm = "shielded" if shield_n is not None else "unshielded"
@@ -174,6 +176,7 @@ class GridConfig:
     episodes: int = 200  #: per cell (per training seed for the agents)
     seed: int = 200_000  #: first evaluation seed, clear of training and shield seeds
     threshold_n: float = DEFAULT_THRESHOLD_N
+    backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
     gifs: int = 0  #: seeds recorded as GIFs, shield off and on (first pendulum and regime)
     gif_policy: str = ""  #: a label of agents (its first model) or baselines; "": the first agent
 
@@ -219,6 +222,10 @@ class GridConfig:
         if threshold <= 0.0:
             raise ConfigError("threshold_n", f"must be positive, got {threshold}")
         object.__setattr__(self, "threshold_n", threshold)
+        try:
+            object.__setattr__(self, "backups", backup_names(self.backups))
+        except UserError as exc:
+            raise ConfigError("backups", str(exc).split(": ", 1)[1]) from None
         as_int(self.gifs, "gifs", 0)
         if self.gif_policy and self.gif_policy not in (*agents, *self.baselines):
             raise ConfigError("gif_policy", f"expected a label of agents or baselines, got {self.gif_policy!r}")
@@ -265,13 +272,17 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
 
 
 def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True) -> Any:
-    """What a block's cells depend on: the policies, the seeds, the shield's buffer, its
-    pendulum and its regime (not the other blocks, nor the GIFs); without ``episodes``,
-    all but the number of seeds (a block that a longer grid extends)."""
+    """What a block's cells depend on: the policies, the seeds, the shield's buffer and
+    backups (left out where they are the default, as in a result saved before there was
+    a choice), its pendulum and its regime (not the other blocks, nor the GIFs); without
+    ``episodes``, all but the number of seeds (a block that a longer grid extends)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
         return None
     keep = ("agents", "baselines", "seed", "threshold_n") + (("episodes",) if episodes else ())
-    return {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
+    key = {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
+    if tuple(config.get("backups", DEFAULT_BACKUPS)) != DEFAULT_BACKUPS:
+        key["backups"] = list(config["backups"])
+    return key
 
 
 class _Saved(NamedTuple):
@@ -392,6 +403,7 @@ def run_grid(
                         progress,
                         model=k,
                         crane=regime.crane,
+                        backups=cfg.backups,
                     )
                     for k, spec in enumerate(specs)
                 ]
@@ -436,6 +448,12 @@ def _with_spread(summary: dict[str, Any], key: str) -> str:
     return text
 
 
+def _backups_text(cfg: dict[str, Any]) -> str:
+    """A grid result's shield backups in words, where they are not the default."""
+    backups = tuple(cfg.get("backups", DEFAULT_BACKUPS))
+    return "" if backups == DEFAULT_BACKUPS else f", backups {', '.join(backups)}"
+
+
 def table(data: dict[str, Any], reference: str = "zv") -> str:
     """The Markdown tables of a grid result (``evaluation.md``), one section per block;
     delivery times are also compared with ``reference`` (unshielded) on the seeds both
@@ -445,7 +463,7 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         f"Generated by `{data['command']}` at commit `{data['commit']}`: evaluation seeds "
         f"{cfg['seed']}..{cfg['seed'] + cfg['episodes'] - 1} for every cell ({cfg['episodes']} episodes per policy "
         "and model; a PPO row pools one model per training seed, in brackets the range over the seeds), shield "
-        f"buffer {cfg['threshold_n']:g} N.",
+        f"buffer {cfg['threshold_n']:g} N{_backups_text(cfg)}.",
     ]
     others = {k: c for k, c in data.get("block_commits", {}).items() if c != data["commit"]}
     if others:
@@ -552,7 +570,14 @@ def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
     for seed in seeds:
         for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
             job = EpisodeJob(
-                spec, shield_n, pendulum, regime.payload_mass, regime.start_reserve_n, seed, crane=regime.crane
+                spec,
+                shield_n,
+                pendulum,
+                regime.payload_mass,
+                regime.start_reserve_n,
+                seed,
+                crane=regime.crane,
+                backups=cfg.backups,
             )
             env, policy = build(job, render=True)
             frames: list = []
@@ -646,6 +671,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--shield", type=_on_off, default=False, help="on or off (default off)")
     parser.add_argument("--threshold", type=float, default=DEFAULT_THRESHOLD_N, help="the shield's buffer [N]")
+    parser.add_argument(
+        "--backups",
+        nargs="+",
+        metavar="NAME",
+        default=list(DEFAULT_BACKUPS),
+        help=f"the shield's backups (default {' '.join(DEFAULT_BACKUPS)}; a --grid gives its own)",
+    )
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=200_000, help="first evaluation seed")
     parser.add_argument("--pendulum", choices=PENDULUMS, help="default: the model's, else single")
@@ -735,10 +767,20 @@ def main(argv: list[str] | None = None) -> int:
         policy = f"model:{model_path(args.model, '--model')}" if args.model else args.policy
         mass = tuple(args.payload_mass) if args.payload_mass else None
         shield_n = args.threshold if args.shield else None
+        backups = backup_names(args.backups, "--backups")
         if not (math.isfinite(args.start_reserve) and args.start_reserve >= 0):
             raise UserError(f"--start-reserve: expected a non-negative number of newtons, got {args.start_reserve}")
         episodes = evaluate(
-            policy, shield_n, args.episodes, args.seed, args.pendulum, mass, args.start_reserve, args.workers, progress
+            policy,
+            shield_n,
+            args.episodes,
+            args.seed,
+            args.pendulum,
+            mass,
+            args.start_reserve,
+            args.workers,
+            progress,
+            backups=backups,
         )
     except UserError as exc:
         parser.error(str(exc))

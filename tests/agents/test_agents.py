@@ -306,6 +306,49 @@ def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tm
     assert evaluate.run_grid(short, 1, False, tmp_path, pendulums=()) == {}
 
 
+def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, monkeypatch, capsys):
+    from crane_gym.wrappers import StabilityShield
+    from crane_gym.wrappers.shield import DEFAULT_BACKUPS
+
+    with pytest.raises(ConfigError) as err:
+        evaluate.GridConfig(agents={}, backups=["brake_soft"])
+    assert err.value.field == "backups"
+    regimes = {"nominal": {"start_reserve_n": 50.0}}
+    quarter = evaluate.GridConfig(
+        agents={}, baselines=("zv",), regimes=regimes, episodes=1, seed=7, backups=["brake_full", "brake_quarter"]
+    )
+    assert quarter.backups == ("brake_quarter", "brake_full")  # gentlest first
+    seen = []
+    real = evaluate.evaluate
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: seen.append(k["backups"]) or real(*a, **k))
+    cells = evaluate.run_grid(quarter, 1, False, tmp_path)
+    assert seen == [quarter.backups] * 2  # shield off and on
+    env, _ = evaluate.build(evaluate.EpisodeJob("zv", 20.0, "single", None, 0.0, 7, backups=quarter.backups))
+    try:
+        shielded = env
+        while not isinstance(shielded, StabilityShield):
+            shielded = shielded.env
+        assert shielded.shield.backups == quarter.backups
+    finally:
+        env.close()
+
+    def key(config):
+        return evaluate._block_key(json.loads(json.dumps(config)), "single", "nominal")
+
+    default = evaluate.GridConfig(agents={}, baselines=("zv",), regimes=regimes, episodes=1, seed=7)
+    before = {k: v for k, v in evaluate.asdict(default).items() if k != "backups"}  # saved before the field
+    assert default.backups == DEFAULT_BACKUPS and key(evaluate.asdict(default)) == key(before)
+    assert key(evaluate.asdict(quarter)) != key(evaluate.asdict(default))
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
+    assert evaluate.run_grid(quarter, 1, False, tmp_path) == json.loads(json.dumps(cells))
+    assert evaluate.run_grid(default, 1, False, tmp_path, pendulums=()) == {}  # not the quarter's block
+    data = {"command": "t", "commit": "x", "config": evaluate.asdict(quarter), "cells": cells}
+    assert "buffer 20 N, backups brake_quarter, brake_full." in evaluate.table(data)
+    with pytest.raises(SystemExit) as exit_:
+        evaluate.main(["--policy", "zv", "--shield", "on", "--episodes", "1", "--backups", "brake_soft"])
+    assert exit_.value.code == 2 and "--backups: unknown backup 'brake_soft'" in capsys.readouterr().err
+
+
 def test_extend_rejects_a_file_that_is_not_a_grid_result(tmp_path, capsys):
     bad = tmp_path / "x.json"
     bad.write_text("[1]")
