@@ -1,0 +1,14 @@
+# crane-gym shield-eval-all --config configs/shield/eval_quarter_v3_grid_nominal.yaml --out-dir results/shield/quarter_v3_grid_nominal --workers 2
+# eval_quarter_fix_agents.yaml's cells (the fine-tuned agents on the grid's seeds
+# 200000-200199: issue 14's nominal regime) with the quarter brake after its replay rule was
+# settled (a gentler brake replayed only where predicted upright).
+policies: []
+pendulums: [single, double]
+models:
+  single: [model:results/models/ppo_explore/seed0]
+  double: [model:results/models/ppo_double_horizon_more/seed0]
+episodes: 200           # per cell and arm
+payload_mass: [0.5, 2.5]  # kg: the grid's nominal regime, default starts
+seed: 200000            # the grid's seeds
+threshold_n: 20.0       # the default buffer
+backups: [brake_quarter, brake_half, brake_full]
