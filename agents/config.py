@@ -10,9 +10,16 @@ from typing import Any
 from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
+from crane_gym.errors import UserError
 from crane_gym.params import PENDULUMS
 from crane_gym.tasks import RewardWeights
-from crane_gym.wrappers.shield import DEFAULT_PUSHES, DEFAULT_RECOVER, DEFAULT_THRESHOLD_N
+from crane_gym.wrappers.shield import (
+    DEFAULT_BACKUPS,
+    DEFAULT_PUSHES,
+    DEFAULT_RECOVER,
+    DEFAULT_THRESHOLD_N,
+    backup_names,
+)
 
 RESIDUALS = ("none", *BASELINES)
 
@@ -78,6 +85,8 @@ class TrainConfig:
     #: the shield's held pushes (``SafetyFilter``'s ``pushes``; with ``shield``): the runs
     #: trained through the shield before them say false
     shield_pushes: bool = DEFAULT_PUSHES
+    #: the shield's backups (``SafetyFilter``'s ``backups``, ``BACKUPS``; with ``shield``)
+    shield_backups: tuple[str, ...] = DEFAULT_BACKUPS
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -111,6 +120,10 @@ class TrainConfig:
         if self.store_executed and not self.shield:
             raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
+        try:
+            object.__setattr__(self, "shield_backups", backup_names(self.shield_backups))
+        except UserError as exc:
+            raise ConfigError("shield_backups", str(exc).split(": ", 1)[1]) from None
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))
         acts = self.residual_actions
@@ -197,6 +210,7 @@ class TrainConfig:
         data = asdict(self)
         data["payload_mass"] = list(self.payload_mass)
         data["residual_actions"] = list(self.residual_actions)
+        data["shield_backups"] = list(self.shield_backups)
         data["ppo"]["net_arch"] = list(self.ppo.net_arch)
         return data
 

@@ -60,6 +60,7 @@ def env_factory(cfg: TrainConfig):
             cfg.residual_phase,
             cfg.shield_recover,
             cfg.shield_pushes,
+            cfg.shield_backups,
         )
 
     return make
@@ -85,7 +86,13 @@ def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | Non
     if cfg.shield:  # every env's action through the batched shield (issue 13)
         from crane_gym.wrappers import VectorStabilityShield
 
-        envs = VectorStabilityShield(envs, cfg.shield_threshold_n, recover=cfg.shield_recover, pushes=cfg.shield_pushes)
+        envs = VectorStabilityShield(
+            envs,
+            cfg.shield_threshold_n,
+            recover=cfg.shield_recover,
+            pushes=cfg.shield_pushes,
+            backups=cfg.shield_backups,
+        )
     venv = SB3VecEnvAdapter(envs)
     venv.seed(seed)
     if monitor is not None:

@@ -14,6 +14,7 @@ from agents.config import TrainConfig, load_train_config
 from agents.envs import ResidualOnBaseline, make_env
 from crane_gym.configio import ConfigError
 from crane_gym.experiments.rollout import Episode
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS
 
 CONFIGS = sorted(Path("configs/train").glob("*.yaml"))
 
@@ -49,6 +50,8 @@ def test_committed_train_configs_load(path):
         ({"shield": True, "store_executed": "yes"}, "store_executed"),
         ({"shield": True, "shield_recover": "on"}, "shield_recover"),
         ({"shield": True, "shield_pushes": 1}, "shield_pushes"),
+        ({"shield": True, "shield_backups": ["brake_soft"]}, "shield_backups"),
+        ({"shield": True, "shield_backups": "brake_half"}, "shield_backups"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -308,7 +311,6 @@ def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tm
 
 def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, monkeypatch, capsys):
     from crane_gym.wrappers import StabilityShield
-    from crane_gym.wrappers.shield import DEFAULT_BACKUPS
 
     with pytest.raises(ConfigError) as err:
         evaluate.GridConfig(agents={}, backups=["brake_soft"])
@@ -577,6 +579,9 @@ def test_full_action_training_through_the_batched_shield(tmp_path):
     assert not train.make_venv(cfg.replace(shield_recover=False), 2, 0).venv.venv.shield.recover
     assert venv.venv.venv.shield.pushes  # the default
     assert not train.make_venv(cfg.replace(shield_pushes=False), 2, 0).venv.venv.shield.pushes
+    assert venv.venv.venv.shield.backups == DEFAULT_BACKUPS
+    quarter = train.make_venv(cfg.replace(shield_backups=["brake_full", "brake_quarter"]), 2, 0)
+    assert quarter.venv.venv.shield.backups == ("brake_quarter", "brake_full")
 
 
 def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):
