@@ -54,7 +54,7 @@ from crane_gym.experiments.rollout import (
     run_parallel,
     summarize,
 )
-from crane_gym.experiments.shield import kept_deliveries, time_cost
+from crane_gym.experiments.shield import kept_deliveries, time_cost, unnamed_backups
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_THRESHOLD_N, backup_names
@@ -273,14 +273,14 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
 
 def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True) -> Any:
     """What a block's cells depend on: the policies, the seeds, the shield's buffer and
-    backups (left out where they are the default, as in a result saved before there was
-    a choice), its pendulum and its regime (not the other blocks, nor the GIFs); without
+    backups (left out where they are ``UNNAMED_BACKUPS``, as in a result saved before
+    there was a choice), its pendulum and its regime (not the other blocks, nor the GIFs); without
     ``episodes``, all but the number of seeds (a block that a longer grid extends)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
         return None
     keep = ("agents", "baselines", "seed", "threshold_n") + (("episodes",) if episodes else ())
     key = {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
-    if tuple(config.get("backups", DEFAULT_BACKUPS)) != DEFAULT_BACKUPS:
+    if not unnamed_backups(config):
         key["backups"] = list(config["backups"])
     return key
 
@@ -449,9 +449,8 @@ def _with_spread(summary: dict[str, Any], key: str) -> str:
 
 
 def _backups_text(cfg: dict[str, Any]) -> str:
-    """A grid result's shield backups in words, where they are not the default."""
-    backups = tuple(cfg.get("backups", DEFAULT_BACKUPS))
-    return "" if backups == DEFAULT_BACKUPS else f", backups {', '.join(backups)}"
+    """A grid result's shield backups in words, where they are not ``UNNAMED_BACKUPS``."""
+    return "" if unnamed_backups(cfg) else f", backups {', '.join(cfg['backups'])}"
 
 
 def table(data: dict[str, Any], reference: str = "zv") -> str:

@@ -415,12 +415,24 @@ def calibrate(cfg: CalibrationConfig, workers: int = 2, progress: bool = True) -
     return out
 
 
+#: The backups of every shield result saved before they were a choice (a config without
+#: ``backups``). The key of a cell (``shield-eval-all``) or of a grid block
+#: (``agents.evaluate``) leaves ``backups`` out where they are these, so such results still
+#: match, also after a change of ``DEFAULT_BACKUPS``; the tables name other backups.
+UNNAMED_BACKUPS = ("brake_half", "brake_full")
+
+
+def unnamed_backups(config: dict[str, Any]) -> bool:
+    """Whether a saved config (a result's ``config``) ran the shield with ``UNNAMED_BACKUPS``."""
+    return tuple(config.get("backups", UNNAMED_BACKUPS)) == UNNAMED_BACKUPS
+
+
 def _cell_key(config: dict[str, Any], name: str) -> dict[str, Any]:
     """What a cell's result depends on: the config but its list of cells and ``against``
     (the seeds, payloads, buffer, recovery, pushes, backups, simulator), and the cell itself."""
     drop = ("policies", "pendulums", "models", "against")
     key = {k: v for k, v in config.items() if k not in drop}
-    if tuple(key.get("backups", DEFAULT_BACKUPS)) == DEFAULT_BACKUPS:
+    if unnamed_backups(key):
         key.pop("backups", None)  # the key of a cell saved before there was a choice
     return {**key, "cell": name}
 
@@ -485,7 +497,7 @@ def evaluate_all(
         data["cell_commits"] = commits
     write_text(out_dir / "shield_eval.json", json.dumps(data, indent=1) + "\n")
     recovery = (", with" if cfg.recover else ", without") + " recovery" + ("" if cfg.pushes else ", without pushes")
-    if cfg.backups != DEFAULT_BACKUPS:
+    if cfg.backups != UNNAMED_BACKUPS:
         recovery += ", backups " + ", ".join(cfg.backups)
     where = "PyBullet" if cfg.fast_envs is None else f"the fast env (reduced model), {cfg.fast_envs} envs at a time"
     rows = [

@@ -261,6 +261,20 @@ def test_shield_eval_all_resumes_from_its_cache(tmp_path, monkeypatch):
     assert "Cell single/zv ran at `0123abc` (from the cache)." in (tmp_path / "d" / "shield_eval.md").read_text()
 
 
+def test_a_cell_saved_without_backups_is_keyed_as_half_and_full_braking():
+    """A cached cell from before the shield's backups were a choice has no ``backups``:
+    its key is that of UNNAMED_BACKUPS (half and full braking) named, whatever the
+    default, and differs from the key with the quarter brake."""
+    from crane_gym.experiments import shield
+
+    old = {"seed": 0, "threshold_n": 20.0, "policies": ["zv"]}
+    named = {**old, "backups": ["brake_half", "brake_full"]}
+    quarter = {**old, "backups": ["brake_quarter", "brake_half", "brake_full"]}
+    assert shield._cell_key(old, "single/zv") == shield._cell_key(named, "single/zv")
+    assert shield._cell_key(quarter, "single/zv") != shield._cell_key(old, "single/zv")
+    assert shield.unnamed_backups(old) and not shield.unnamed_backups(quarter)
+
+
 @pytest.mark.parametrize("shielded", [False, True])
 def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
     """An episode of the vector loop depends on its seed alone: 5 seeds played 2 envs at a
