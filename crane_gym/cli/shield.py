@@ -1,4 +1,5 @@
-"""``shield-eval``, ``shield-eval-all``, ``shield-compare``, ``shield-calibrate``: the stability shield's experiments."""
+"""``shield-eval``, ``shield-eval-all``, ``shield-compare``, ``shield-cost``, ``shield-safety``,
+``shield-calibrate``: the stability shield's experiments."""
 
 from __future__ import annotations
 
@@ -113,6 +114,27 @@ def cmd_shield_cost(args: argparse.Namespace) -> None:
     emit(args, result, "\n".join(lines))
 
 
+def cmd_shield_safety(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.shield import read_result, safety_count
+
+    result = safety_count([(path, read_result(path, "FILE.json")) for path in args.files])
+    lines = [
+        f"{r['file']} {r['cell']} (seeds {r['seeds']}): shielded {r['tipped_shielded']} of {r['episodes']} tipped, "
+        f"unshielded {r['tipped_unshielded']}"
+        for r in result["files"]
+    ]
+    for pool, t in result["pools"].items():
+        repeated = f" ({t['repeated']} repeated episodes counted once)" if t["repeated"] else ""
+        lines.append(
+            f"{pool}: {t['tipped_shielded']} of {t['episodes']} shielded episodes tipped, "
+            f"{t['tipped_unshielded']} of the same unshielded{repeated}"
+        )
+    lines += [
+        f"tipped shielded: {t['file']} {t['cell']} seed {t['seed']} at step {t['step']}" for t in result["tipped"]
+    ]
+    emit(args, result, "\n".join(lines))
+
+
 def cmd_shield_calibrate(args: argparse.Namespace) -> None:
     from crane_gym import configio
     from crane_gym.experiments.shield import CalibrationConfig, calibrate
@@ -207,6 +229,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cell", action="append", help="e.g. single/zv (repeatable; default: every cell)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_shield_cost)
+
+    p = sub.add_parser(
+        "shield-safety",
+        help="tip-overs with and without the shield over shield_eval.json files, pooled by simulator, payloads, "
+        "buffer and backups (each cell and seed once), and each shielded tip-over",
+    )
+    p.add_argument("files", nargs="+", metavar="FILE.json", help="shield_eval.json files (shield-eval-all)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_shield_safety)
 
     p = sub.add_parser("shield-calibrate", help="choose the shield's buffer: the smallest with no bucking")
     p.add_argument("--config", default="configs/shield/calibrate.yaml")

@@ -564,16 +564,83 @@ def _extra(cost: dict[str, Any]) -> str:
     return f"{cost['median_difference_s']:+.2f}; {mean(cost['clear'])} / {mean(cost['close'])}"
 
 
-def read_cells(path: str | Path, field: str) -> dict[str, Any]:
-    """The ``cells`` of a ``shield_eval.json``; a missing or foreign file is a
-    ConfigError naming ``field``."""
+def read_result(path: str | Path, field: str) -> dict[str, Any]:
+    """A ``shield_eval.json`` (``shield-eval-all``) with its ``config`` and ``cells``; a
+    missing or foreign file is a ConfigError naming ``field``."""
     try:
-        cells = json.loads(Path(path).read_text())["cells"]
+        data = json.loads(Path(path).read_text())
+        cells, config = data["cells"], data["config"]
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise ConfigError(field, f"{path} is not a readable shield_eval.json ({type(exc).__name__})") from exc
-    if not isinstance(cells, dict) or not cells:
+    if not isinstance(cells, dict) or not cells or not isinstance(config, dict):
         raise ConfigError(field, f"{path} has no cells")
-    return cells
+    return data
+
+
+def read_cells(path: str | Path, field: str) -> dict[str, Any]:
+    """The ``cells`` of a ``shield_eval.json`` (:func:`read_result`)."""
+    return read_result(path, field)["cells"]
+
+
+def _shield_of(config: dict[str, Any]) -> str:
+    """The shield and conditions of a ``shield_eval.json``'s config in words: the
+    simulator, the payloads, the buffer and the backups (the settings a safety count pools by)."""
+    where = "PyBullet" if config.get("fast_envs") is None else "the fast env"
+    lo, hi = config.get("payload_mass") or (0.5, 2.5)
+    backups = ", ".join(config.get("backups", UNNAMED_BACKUPS))
+    return f"{where}, payload {lo:g}-{hi:g} kg, buffer {config['threshold_n']:g} N, backups {backups}"
+
+
+def safety_count(results: Sequence[tuple[str, dict[str, Any]]]) -> dict[str, Any]:
+    """Tip-overs with and without the shield over ``shield_eval.json`` files (``(path,
+    data)``, :func:`read_result`), pooled by :func:`_shield_of` (simulator, payloads,
+    buffer, backups) and the commit each cell ran at (``cell_commits``, else the file's).
+    Each cell and seed counts once per pool: an episode that two files both hold (the same
+    cell on overlapping seeds) is ``repeated``, not counted again. Returns ``files`` (per
+    file and cell: seeds, episodes, tip-overs per arm), ``pools`` (per pool: episodes and
+    tip-overs per arm, the cells) and ``tipped`` (each shielded tip-over: file, cell,
+    seed, step)."""
+    files: list[dict[str, Any]] = []
+    pools: dict[str, dict[str, Any]] = {}
+    tipped: list[dict[str, Any]] = []
+    seen: set[tuple[str, str, int, int]] = set()
+    for path, data in results:
+        for name, cell in data["cells"].items():
+            ran_at = data.get("cell_commits", {}).get(name, data.get("commit", "unknown"))
+            pool = f"{_shield_of(data['config'])}, at `{ran_at}`"
+            totals = pools.setdefault(
+                pool, {"episodes": 0, "tipped_shielded": 0, "tipped_unshielded": 0, "repeated": 0, "cells": []}
+            )
+            row = {
+                "file": path,
+                "cell": name,
+                "pool": pool,
+                "episodes": 0,
+                "tipped_shielded": 0,
+                "tipped_unshielded": 0,
+            }
+            off = {(e.seed, e.model): e for e in _records(cell, "unshielded")}
+            shielded = _records(cell, "shielded")
+            for e in shielded:
+                key = (pool, name, e.seed, e.model)
+                if key in seen:
+                    totals["repeated"] += 1
+                    continue
+                seen.add(key)
+                other = off.get((e.seed, e.model))
+                row["episodes"] += 1
+                row["tipped_shielded"] += _bucked(e)
+                row["tipped_unshielded"] += other is not None and _bucked(other)
+                if _bucked(e):
+                    tipped.append({"file": path, "cell": name, "seed": e.seed, "model": e.model, "step": e.steps})
+            seeds = sorted({e.seed for e in shielded})
+            row["seeds"] = f"{seeds[0]}-{seeds[-1]}" if seeds else "-"
+            files.append(row)
+            for k in ("episodes", "tipped_shielded", "tipped_unshielded"):
+                totals[k] += row[k]
+            if name not in totals["cells"]:
+                totals["cells"].append(name)
+    return {"files": files, "pools": pools, "tipped": tipped}
 
 
 def _records(cell: dict[str, Any], arm: str) -> list[Episode]:

@@ -356,6 +356,52 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
     assert main([*screen, "0"]) == 2 and "--fast-envs" in capsys.readouterr().err
 
 
+def test_shield_safety_counts_each_cell_and_seed_once_and_names_each_tip_over(tmp_path, capsys):
+    """``shield-safety``: tip-overs per arm over several shield_eval.json files, pooled by
+    the shield's settings and commit; a second file holding the same cell and seeds is
+    counted once; other backups pool apart; each shielded tip-over is named; a file that
+    is not a result is one line naming the argument."""
+    from crane_gym.cli import main
+    from crane_gym.experiments.rollout import Episode
+
+    def result(path, backups, shielded_ends, seed=7):
+        unshielded = [Episode(seed + k, "bucking", 50, 2.0, 0.0, 0.0, 2.0) for k in range(len(shielded_ends))]
+        shielded = [Episode(seed + k, end, 60 + k, 2.5, 0.0, 1.0, 2.0) for k, end in enumerate(shielded_ends)]
+        config = {"payload_mass": [1.5, 2.5], "threshold_n": 20.0, "fast_envs": None, "backups": backups}
+        cells = {
+            "single/random": {
+                a: {"records": [e.as_dict(4) for e in eps]}
+                for a, eps in (("unshielded", unshielded), ("shielded", shielded))
+            }
+        }
+        path.write_text(json.dumps({"commit": "abc1234", "config": config, "cells": cells}))
+        return str(path)
+
+    half = ["brake_half", "brake_full"]
+    a = result(tmp_path / "a.json", half, ["delivered", "bucking", "time_limit"])
+    b = result(
+        tmp_path / "b.json", half, ["delivered", "bucking", "time_limit", "delivered"]
+    )  # seeds 7-9 again, and 10
+    c = result(tmp_path / "c.json", ["brake_quarter", *half], ["delivered"])
+    capsys.readouterr()
+    assert main(["shield-safety", a, b, c, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    (p_half, p_quarter) = out["pools"]
+    assert "backups brake_half, brake_full, at `abc1234`" in p_half and "brake_quarter" in p_quarter
+    t = out["pools"][p_half]
+    assert (t["episodes"], t["tipped_shielded"], t["tipped_unshielded"], t["repeated"]) == (4, 1, 4, 3)
+    assert out["pools"][p_quarter]["episodes"] == 1 and out["pools"][p_quarter]["tipped_shielded"] == 0
+    assert out["tipped"] == [{"file": a, "cell": "single/random", "seed": 8, "model": 0, "step": 61}]
+    assert main(["shield-safety", a, b]) == 0
+    text = capsys.readouterr().out
+    assert "1 of 4 shielded episodes tipped, 4 of the same unshielded (3 repeated episodes counted once)" in text
+    assert "tipped shielded: " + a + " single/random seed 8 at step 61" in text
+    (tmp_path / "x.json").write_text("[1]")
+    assert main(["shield-safety", str(tmp_path / "x.json")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "FILE.json" in err
+
+
 def test_configs_are_validated(tmp_path):
     from crane_gym.configio import ConfigError
     from crane_gym.configio import load as load_config
