@@ -151,8 +151,9 @@ a full-action agent's heavy-payload start was held at its start pose for a whole
 episode. Braking at a quarter of the limits is a smaller switch (and a smaller kick on the
 springs), over a longer rollout; it is tried first (the gentlest), and the report's
 ``backup`` names it where it certifies (results/shield/README.md, ``quarter_*``). It is
-replayed only where it is predicted to keep the crane on its wheels: otherwise a replay
-brakes at ``REPLAY_MIN_FRACTION`` or harder.
+replayed only where it is predicted to keep the crane on its wheels, or clearly safer
+than half braking (``REPLAY_GENTLE_GAP_N``): otherwise a replay brakes at
+``REPLAY_MIN_FRACTION`` or harder.
 
 **Recovery** (``recover``, on by default: ``DEFAULT_RECOVER``; results/shield/ is its
 stress evaluation): the candidates also include slewing and luffing up
@@ -255,14 +256,17 @@ BACKUPS: dict[str, float] = {"brake_quarter": 0.25, "brake_half": 0.5, "brake_fu
 DEFAULT_BACKUPS = ("brake_half", "brake_full")
 #: A replay (nothing certified) brakes at no less than this fraction of the limits, where
 #: the filter has such a backup, unless a gentler brake is predicted to keep the crane on
-#: its wheels (a reserve of at least ``FLOOR_N``). With every brake predicted to tip, the
-#: ranking means little (the model is past a lifted wheel): replaying the quarter brake,
-#: predicted 5 N less unsafe than half braking, let a crane slewing toward tipping run on
-#: into it (double pendulum, aggressive, heavy seed 100223), where half braking stops it
-#: upright. But forced to half braking where the quarter brake was predicted to keep
-#: 21.6 N (half braking -24.8 N), a crane driving fast toward its target pitched over
-#: (single pendulum, aggressive, heavy seed 100291; results/shield/README.md).
+#: its wheels (a reserve of at least ``FLOOR_N``) or to keep ``REPLAY_GENTLE_GAP_N`` more
+#: than every harder brake. With every brake predicted to tip, a small lead means little
+#: (the model is past a lifted wheel): replaying the quarter brake, predicted a little less
+#: unsafe than half braking, let a slewing crane run on into tipping (double pendulum,
+#: aggressive, heavy seed 100223) where half braking stops it upright; forced to half
+#: braking where the quarter brake was predicted upright, or far less unsafe, a crane
+#: driving fast toward its target pitched over (single, seeds 100291 and 100357;
+#: results/shield/README.md, "the replay's brake").
 REPLAY_MIN_FRACTION = 0.5
+#: See ``REPLAY_MIN_FRACTION`` [N] (the gaps tried: results/shield/README.md).
+REPLAY_GENTLE_GAP_N = 12.0
 _SCALES = (0.75, 0.5, 0.25)
 #: With ``recover``: the recovery candidates slew and luff up the gradient of the reserve
 #: at rest toward these fractions of the rate limits (braking the base), each reached from
@@ -1056,8 +1060,10 @@ class SafetyFilter:
         braking = np.stack(brakes, axis=1)  # (N, brakes, 4)
         jump = np.abs(braking - hold[:, None]).max(axis=2)
         # a brake gentler than REPLAY_MIN_FRACTION only where it is predicted to keep the
-        # crane on its wheels (FLOOR_N): among brakes all predicted to tip the ranking means little
-        eligible = self._replayable | (safest >= FLOOR_N)
+        # crane on its wheels (FLOOR_N), or clearly safer than every harder brake
+        # (REPLAY_GENTLE_GAP_N): among brakes all predicted to tip, a small lead means little
+        harder = np.where(self._replayable, safest, -np.inf).max(axis=1, keepdims=True)
+        eligible = self._replayable | (safest >= FLOOR_N) | (safest >= harder + REPLAY_GENTLE_GAP_N)
         safest = np.where(eligible, safest, -np.inf)
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)

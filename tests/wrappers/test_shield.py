@@ -1123,25 +1123,27 @@ def _replays(backups_seed_steps: tuple[str, int, int]) -> tuple[Any, list[tuple[
 
 def test_a_replay_with_the_quarter_brake_brakes_at_half_or_harder_where_it_would_tip():
     """Heavy seed 100223, double pendulum, the aggressive policy, the quarter brake among
-    the backups: from step 44 nothing certifies and every brake is predicted to tip (the
-    quarter about 5 N less), and replaying the quarter brake let the slewing crane run on
-    until it bucked at step 82. A brake gentler than REPLAY_MIN_FRACTION is replayed only
-    where predicted upright (FLOOR_N): the crane stays upright."""
-    from crane_gym.wrappers.shield import FLOOR_N, REPLAY_MIN_FRACTION
+    the backups: from step 44 nothing certifies and every brake is predicted to tip, the
+    quarter a few newtons less, and replaying the quarter brake let the slewing crane run
+    on until it bucked at step 82. A brake gentler than REPLAY_MIN_FRACTION is replayed
+    only where predicted upright (FLOOR_N) or REPLAY_GENTLE_GAP_N safer than every harder
+    brake: the crane stays upright."""
+    from crane_gym.wrappers.shield import REPLAY_MIN_FRACTION
 
     episode, replays = _replays(("double", 100223, 100))
     assert episode.outcome != "bucking" and episode.min_reserve_n > 5.0
     assert sum(f >= REPLAY_MIN_FRACTION for f, _ in replays) > 10
-    assert all(r >= FLOOR_N for f, r in replays if f < REPLAY_MIN_FRACTION)
 
 
-def test_a_replay_brakes_gently_where_only_the_gentle_brake_is_predicted_upright():
-    """Heavy seed 100291, single pendulum, the aggressive policy driving fast toward its
-    target, the quarter brake among the backups: at step 256 nothing certifies, the
-    quarter brake is predicted to keep 21.6 N and half braking -24.8 N. Replaying half
-    braking there pitched the crane over at step 283; the quarter brake keeps it upright."""
+@pytest.mark.parametrize(("seed", "steps"), [(100291, 300), (100357, 100)])
+def test_a_replay_brakes_gently_where_the_gentle_brake_is_predicted_far_safer(seed, steps):
+    """Heavy seeds 100291 and 100357, single pendulum, the aggressive policy driving fast
+    toward its target, the quarter brake among the backups: nothing certifies, and the
+    quarter brake is predicted upright (100291: 21.6 N against half braking's -24.8 N) or
+    far less unsafe (100357: -4.7 N against -28.9 N). Replaying half braking there
+    pitched the crane over (at steps 283 and 67); the quarter brake keeps it upright."""
     from crane_gym.wrappers.shield import REPLAY_MIN_FRACTION
 
-    episode, replays = _replays(("single", 100291, 300))
+    episode, replays = _replays(("single", seed, steps))
     assert episode.outcome != "bucking"
     assert any(f < REPLAY_MIN_FRACTION for f, _ in replays)

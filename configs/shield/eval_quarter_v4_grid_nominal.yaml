@@ -1,7 +1,8 @@
-# crane-gym shield-eval-all --config configs/shield/eval_quarter_v3_grid_nominal.yaml --out-dir results/shield/quarter_v3_grid_nominal --workers 2
+# crane-gym shield-eval-all --config configs/shield/eval_quarter_v4_grid_nominal.yaml --out-dir results/shield/quarter_v4_grid_nominal --workers 2
 # eval_quarter_fix_agents.yaml's cells (the fine-tuned agents on the grid's seeds
 # 200000-200199: issue 14's nominal regime) with the quarter brake after its replay rule was
-# settled (a gentler brake replayed only where predicted upright).
+# settled (a gentler brake replayed only where predicted upright or REPLAY_GENTLE_GAP_N
+# safer than half braking).
 policies: []
 pendulums: [single, double]
 models:
