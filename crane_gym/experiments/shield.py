@@ -586,9 +586,10 @@ def _shield_of(config: dict[str, Any]) -> str:
     """The shield and conditions of a ``shield_eval.json``'s config in words: the
     simulator, the payloads, the buffer and the backups (the settings a safety count pools by)."""
     where = "PyBullet" if config.get("fast_envs") is None else "the fast env"
-    lo, hi = config.get("payload_mass") or (0.5, 2.5)
+    mass = config.get("payload_mass")
+    payload = f"payload {mass[0]:g}-{mass[1]:g} kg" if mass else "the env's default payloads"
     backups = ", ".join(config.get("backups", UNNAMED_BACKUPS))
-    return f"{where}, payload {lo:g}-{hi:g} kg, buffer {config['threshold_n']:g} N, backups {backups}"
+    return f"{where}, {payload}, buffer {config.get('threshold_n', DEFAULT_THRESHOLD_N):g} N, backups {backups}"
 
 
 def safety_count(results: Sequence[tuple[str, dict[str, Any]]]) -> dict[str, Any]:
