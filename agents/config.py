@@ -10,7 +10,6 @@ from typing import Any
 from agents.baselines import BASELINES
 from agents.envs import ACTIONS, PHASES
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range, load, reject_unknown
-from crane_gym.errors import UserError
 from crane_gym.params import PENDULUMS
 from crane_gym.tasks import RewardWeights
 from crane_gym.wrappers.shield import (
@@ -120,10 +119,7 @@ class TrainConfig:
         if self.store_executed and not self.shield:
             raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
-        try:
-            object.__setattr__(self, "shield_backups", backup_names(self.shield_backups))
-        except UserError as exc:
-            raise ConfigError("shield_backups", str(exc).split(": ", 1)[1]) from None
+        object.__setattr__(self, "shield_backups", backup_names(self.shield_backups, "shield_backups"))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))
         acts = self.residual_actions

@@ -222,10 +222,7 @@ class GridConfig:
         if threshold <= 0.0:
             raise ConfigError("threshold_n", f"must be positive, got {threshold}")
         object.__setattr__(self, "threshold_n", threshold)
-        try:
-            object.__setattr__(self, "backups", backup_names(self.backups))
-        except UserError as exc:
-            raise ConfigError("backups", str(exc).split(": ", 1)[1]) from None
+        object.__setattr__(self, "backups", backup_names(self.backups))
         as_int(self.gifs, "gifs", 0)
         if self.gif_policy and self.gif_policy not in (*agents, *self.baselines):
             raise ConfigError("gif_policy", f"expected a label of agents or baselines, got {self.gif_policy!r}")

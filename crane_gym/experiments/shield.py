@@ -20,7 +20,6 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
-from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit
 from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import (
@@ -304,10 +303,7 @@ class EvalConfig:
         for name in ("recover", "pushes"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
-        try:
-            object.__setattr__(self, "backups", backup_names(self.backups))
-        except UserError as exc:
-            raise ConfigError("backups", str(exc).split(": ", 1)[1]) from None
+        object.__setattr__(self, "backups", backup_names(self.backups))
         if self.fast_envs is not None:
             as_int(self.fast_envs, "fast_envs")
         models_only = isinstance(self.policies, (list, tuple)) and not self.policies and self.models

@@ -181,6 +181,7 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 import gymnasium as gym
 import numpy as np
 
+from crane_gym.configio import ConfigError
 from crane_gym.dynamics.drive import Drive, boom_point_motion, point_acceleration
 from crane_gym.dynamics.model import far_wheel_reserves
 from crane_gym.envs.common import ActionLimits
@@ -297,14 +298,14 @@ PUSH_STEPS = (5, 9, 13)
 
 def backup_names(backups: Any, field: str = "backups") -> tuple[str, ...]:
     """``backups`` checked (names of ``BACKUPS``, at least one, no repeats) and ordered
-    gentlest first; a bad one is a ``UserError`` naming ``field``."""
+    gentlest first; a bad one is a ``ConfigError`` (a ``UserError``) naming ``field``."""
     if isinstance(backups, str) or not isinstance(backups, (list, tuple)) or not backups:
-        raise UserError(f"{field}: expected a non-empty list of {', '.join(BACKUPS)}, got {backups!r}")
+        raise ConfigError(field, f"expected a non-empty list of {', '.join(BACKUPS)}, got {backups!r}")
     for name in backups:
         if not isinstance(name, str) or name not in BACKUPS:
-            raise UserError(f"{field}: unknown backup {name!r} (expected {', '.join(BACKUPS)})")
+            raise ConfigError(field, f"unknown backup {name!r} (expected {', '.join(BACKUPS)})")
     if len(set(backups)) != len(backups):
-        raise UserError(f"{field}: a backup is listed twice: {list(backups)!r}")
+        raise ConfigError(field, f"a backup is listed twice: {list(backups)!r}")
     return tuple(sorted(backups, key=BACKUPS.__getitem__))
 
 
@@ -469,7 +470,7 @@ class SafetyFilter:
         self.backups = backup_names(backups)
         self.fractions = np.array([BACKUPS[b] for b in self.backups])
         self._names = np.array([*self.backups, ""])  # index -1: none
-        replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes, and gentler ones predicted upright
+        replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes (gentler ones: _search's rule)
         self._replayable = replayable if replayable.any() else np.ones_like(replayable)
         self.model = StabilityModel(params)
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
