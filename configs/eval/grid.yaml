@@ -20,6 +20,6 @@ regimes:
 episodes: 200              # per cell and per training seed
 seed: 200000               # clear of the training (0..) and shield (0.., 10000.., 100000..) seeds
 threshold_n: 20.0          # the shield v2 buffer (results/shield/README.md)
-backups: [brake_half, brake_full]  # the shield's backups, the default (brake_quarter is opt-in: results/shield/README.md)
+backups: [brake_quarter, brake_half, brake_full]  # the shield's backups: with the quarter brake (results/shield/README.md, 'Since f4c5b13')
 gifs: 2                    # seeds recorded (results/gifs), shield off and on, single nominal: where gif_policy bucks unshielded first
 gif_policy: PPO full action
