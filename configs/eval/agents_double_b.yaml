@@ -13,3 +13,4 @@ regimes:
 episodes: 100
 seed: 200100               # after agents_double.yaml's 200000..200099
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -12,3 +12,4 @@ regimes:
 episodes: 50               # per cell (the time a session had; the goal asks 200)
 seed: 200000               # the grid's seeds (configs/eval/grid.yaml)
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

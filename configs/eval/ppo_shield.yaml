@@ -15,3 +15,4 @@ regimes:
 episodes: 60               # per cell (for time: 2 regimes x 4 policies x shield off/on)
 seed: 200000               # the seeds of configs/eval/grid.yaml, clear of training
 threshold_n: 20.0          # the shield's default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -12,3 +12,4 @@ episodes: 200           # per cell and arm: 1,600 shielded (about 50 minutes on 
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100000            # clear of the calibration and held-out seeds
 threshold_n: 20.0       # the default buffer (how it was chosen: results/shield/README.md)
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

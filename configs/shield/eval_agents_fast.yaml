@@ -13,5 +13,6 @@ episodes: 100           # per cell and arm
 payload_mass: [1.5, 2.5]  # kg, as eval.yaml
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it
 fast_envs: 100          # all at once
 against: [results/shield/shield_eval.json, results/shield/double_long/shield_eval.json]

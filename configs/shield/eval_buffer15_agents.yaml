@@ -12,3 +12,4 @@ episodes: 100           # per cell and arm
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100100            # as pushes_agents_more/ (20 N)
 threshold_n: 15.0       # the buffer tried
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -12,3 +12,4 @@ episodes: 100           # per cell and arm, as eval_double_long.yaml
 payload_mass: [1.5, 2.5]  # kg, as eval.yaml
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -10,3 +10,4 @@ episodes: 100           # per arm, as eval_explore.yaml
 payload_mass: [1.5, 2.5]  # kg, as eval.yaml
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -10,3 +10,4 @@ episodes: 50            # per cell and arm: 400 shielded (about 20 minutes on 2 
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100200            # the seeds after configs/shield/eval.yaml's
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -10,3 +10,4 @@ episodes: 100           # per cell and arm
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -11,3 +11,4 @@ episodes: 100           # per cell and arm, as the grid
 payload_mass: [0.5, 2.5]  # kg, the env's default range (the grid's nominal regime)
 seed: 200000            # the grid's evaluation seeds
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

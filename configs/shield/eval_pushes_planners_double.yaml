@@ -9,4 +9,5 @@ episodes: 100
 payload_mass: [1.5, 2.5]  # kg, default starts
 seed: 100000
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it
 

@@ -9,3 +9,4 @@ episodes: 50            # per cell and arm
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100100            # eval.yaml's seeds 100100..100149
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -12,4 +12,5 @@ episodes: 25            # per cell and arm: 250 shielded (the first 25 of eval_m
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100200            # eval_more.yaml's
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it
 recover: true

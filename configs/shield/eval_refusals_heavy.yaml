@@ -8,3 +8,4 @@ episodes: 20
 payload_mass: [1.5, 2.5]  # kg
 seed: 100080
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

@@ -8,3 +8,4 @@ episodes: 20
 payload_mass: [0.2, 0.4]  # kg
 seed: 100000
 threshold_n: 20.0
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it

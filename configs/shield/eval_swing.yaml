@@ -11,4 +11,5 @@ episodes: 100           # per cell and arm: eval.yaml's first 100 seeds (the tim
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range, default starts
 seed: 100000            # eval.yaml's seeds
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it
 pushes: false           # run before the held pushes (same shield as then: results/shield/README.md)

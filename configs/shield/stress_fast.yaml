@@ -12,4 +12,5 @@ episodes: 500           # per cell and arm
 payload_mass: [0.5, 2.5]  # kg: the env's default range, default starts
 seed: 300000            # clear of the PyBullet tables' and the grid's seeds
 threshold_n: 20.0       # the default buffer
+backups: [brake_half, brake_full]  # the default when this ran, before the quarter brake joined it
 fast_envs: 250          # envs stepped at once (one process)

@@ -5,6 +5,7 @@
 pendulum: single
 shield: true
 shield_threshold_n: 50.0   # the buffer of the shield this residual agent was trained through (v1)
+shield_backups: [brake_half, brake_full]  # the default when it was trained, before the quarter brake joined it
 residual: zv-half
 residual_scale: 0.3
 residual_actions: [accel, slew_accel, luff_accel]

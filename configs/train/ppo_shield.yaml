@@ -10,6 +10,7 @@ fast: true
 shield: true
 shield_pushes: false         # trained before the shield's held pushes (ee2a9bd)
 shield_threshold_n: 20.0     # the shield's default buffer
+shield_backups: [brake_half, brake_full]  # the default when it was trained, before the quarter brake joined it
 residual: none
 payload_mass: [0.5, 2.5]     # kg, the env's default range
 start_reserve_n: 0.0         # the env's default starts

@@ -10,6 +10,7 @@ fast: true
 shield: true
 shield_pushes: true          # the default: the held pushes (ee2a9bd), stated
 shield_threshold_n: 20.0     # the shield's default buffer
+shield_backups: [brake_half, brake_full]  # the default when it was trained, before the quarter brake joined it
 store_executed: true
 shield_recover: true         # the default, stated
 residual: none

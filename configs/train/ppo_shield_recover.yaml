@@ -9,6 +9,7 @@ fast: true
 shield: true
 shield_pushes: false         # trained before the shield's held pushes (ee2a9bd)
 shield_threshold_n: 20.0     # the shield's default buffer
+shield_backups: [brake_half, brake_full]  # the default when it was trained, before the quarter brake joined it
 store_executed: true
 shield_recover: true         # the default, stated
 residual: none

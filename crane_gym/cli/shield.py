@@ -184,7 +184,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         nargs="+",
         metavar="NAME",
         help="the shield's backups, gentlest certifying first (names of crane_gym.wrappers.shield.BACKUPS; "
-        "default: DEFAULT_BACKUPS, brake_half brake_full)",
+        "default: the shield's, DEFAULT_BACKUPS)",
     )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")

@@ -69,7 +69,7 @@ candidates and backups, all in one set of numpy calls):
 
 * **Driven motion** (``_rollout``): the action's accelerations for one step (a push:
   to its switch), then the backup: base, slew and luff decelerating toward rest at a fraction of their limits
-  (``backups``, by default half and full: ``DEFAULT_BACKUPS``), steering held, sampled every ``STRIDE`` control steps
+  (``backups``, by default a quarter, half and full: ``DEFAULT_BACKUPS``), steering held, sampled every ``STRIDE`` control steps
   until all are at rest and one swing period longer (the slowest of the batch's
   payloads; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
   rigid-body kinematics of ``dynamics.drive``.
@@ -142,8 +142,9 @@ the plan the filter replays (gatekeeper-style): while it still holds its action,
 where nothing new certifies goes on with it (``replay``), and only at its switch does
 the replay brake. ``push`` in the report: a push was executed.
 
-**A gentler backup** (``backups``; the default ``DEFAULT_BACKUPS`` brakes at half and full
-limits, ``BACKUPS`` also has a quarter): a plan must switch to its backup within
+**A gentler backup** (``backups``; the default ``DEFAULT_BACKUPS`` brakes at a quarter,
+half and full limits; before the quarter brake was made the default, at half and full only:
+``UNNAMED_BACKUPS`` of ``experiments/shield.py``): a plan must switch to its backup within
 ``BACKUP_JERK`` times the step limit, and with a heavy payload near the buffer the step
 limit is at its floor (0.1), so a plan that accelerates a moving crane on to half braking
 jumps by more than that and is refused (``backup_step``): such a crane may only creep, and
@@ -253,8 +254,8 @@ STRIDE = 2
 #: The backups a filter may use: name and the fraction of the acceleration limits each
 #: brakes with (``backups``, module docstring).
 BACKUPS: dict[str, float] = {"brake_quarter": 0.25, "brake_half": 0.5, "brake_full": 1.0}
-#: The backups a filter uses by default (``backups``).
-DEFAULT_BACKUPS = ("brake_half", "brake_full")
+#: The backups a filter uses by default (``backups``), the gentlest tried first.
+DEFAULT_BACKUPS = ("brake_quarter", "brake_half", "brake_full")
 #: A replay (nothing certified) brakes at no less than this fraction of the limits, where
 #: the filter has such a backup, unless a gentler brake is predicted to keep the crane on
 #: its wheels (a reserve of at least ``FLOOR_N``) or to keep ``REPLAY_GENTLE_GAP_N`` more

@@ -341,6 +341,7 @@ def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, m
     before = {k: v for k, v in evaluate.asdict(default).items() if k != "backups"}  # saved before the field
     assert default.backups == DEFAULT_BACKUPS
     assert key({**before, "backups": ["brake_half", "brake_full"]}) == key(before)  # UNNAMED_BACKUPS
+    assert key(evaluate.asdict(default)) != key(before)  # the default has the quarter brake: not the old blocks
     assert key(evaluate.asdict(quarter)) != key(before)
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: pytest.fail("ran an episode"))
     assert evaluate.run_grid(quarter, 1, False, tmp_path) == json.loads(json.dumps(cells))

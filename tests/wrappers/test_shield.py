@@ -257,7 +257,7 @@ def test_shield_eval_cli(capsys):
     assert result["shielded"]["pushes"]  # the default
     assert main([*argv, "--no-pushes", "--episodes", "1"]) == 0
     assert not json.loads(capsys.readouterr().out)["shielded"]["pushes"]
-    assert result["shielded"]["backups"] == ["brake_half", "brake_full"]  # the default
+    assert result["shielded"]["backups"] == ["brake_quarter", "brake_half", "brake_full"]  # the default
     assert main([*argv, "--backups", "brake_full", "brake_quarter", "--episodes", "1"]) == 0
     assert json.loads(capsys.readouterr().out)["shielded"]["backups"] == ["brake_quarter", "brake_full"]
     assert main([*argv, "--backups", "brake_eighth"]) == 2
@@ -596,11 +596,11 @@ def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
                 assert bound > sampled - 10.0, (alpha, beta, amplitude, bound, sampled)
 
 
-@pytest.mark.parametrize("backups", [("brake_half", "brake_full"), tuple(BACKUPS)], ids=["default", "all"])
+@pytest.mark.parametrize("backups", [("brake_half", "brake_full"), tuple(BACKUPS)], ids=["half_full", "all"])
 def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
     """filter_batch over several cranes = filter on each; the fast vector env's shield
-    filters its envs as the single-crane filter does on the same states (with the default
-    backups and with all of them)."""
+    filters its envs as the single-crane filter does on the same states (with half and
+    full braking, and with all the backups: the default)."""
     from crane_gym.wrappers import SafetyFilter, VectorStabilityShield
 
     envs = VectorStabilityShield(
@@ -1071,9 +1071,9 @@ def test_bad_backups_are_rejected(backups):
 def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch):
     """Driving on at a small acceleration with the step limit at its floor (0.1): the
     switch to half braking jumps the action by more than BACKUP_JERK times the limit, so
-    the default backups refuse it (``backup_step``); braking at a quarter of the limits
-    is within it, and it passes with that backup. Listed in any order, the backups are
-    tried gentlest first."""
+    half and full braking refuse it (``backup_step``); braking at a quarter of the limits
+    is within it, and it passes with that backup (the default's gentlest). Listed in any
+    order, the backups are tried gentlest first."""
     from crane_gym.wrappers import SafetyFilter
     from crane_gym.wrappers import shield as module
 
@@ -1086,14 +1086,16 @@ def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch)
     base = env.unwrapped
     s = ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False)
     reports = {}
-    for name, backups in (("default", module.DEFAULT_BACKUPS), ("quarter", ["brake_full", "brake_quarter"])):
+    cases = (("half", ["brake_half", "brake_full"]), ("quarter", ["brake_full", "brake_quarter"]))
+    for name, backups in (*cases, ("default", module.DEFAULT_BACKUPS)):
         shield = SafetyFilter(base.params, base.limits, base.dt, backups=backups)
-        assert shield.backups[0] == ("brake_half" if name == "default" else "brake_quarter")
+        assert shield.backups[0] == ("brake_half" if name == "half" else "brake_quarter")
         half = shield.braking_action(s, np.full(1, BACKUPS["brake_half"]))[0]
         assert np.abs(half - drive).max() > module.BACKUP_JERK * shield.step_limit(s)[0]  # the half brake's jump
         _, reports[name] = shield.filter_batch(s, drive[None])
-    assert reports["default"]["intervened"][0] and reports["default"]["refused"][0] == "backup_step"
-    assert not reports["quarter"]["intervened"][0] and reports["quarter"]["backup"][0] == "brake_quarter"
+    assert reports["half"]["intervened"][0] and reports["half"]["refused"][0] == "backup_step"
+    for name in ("quarter", "default"):
+        assert not reports[name]["intervened"][0] and reports[name]["backup"][0] == "brake_quarter"
     env.close()
 
 
