@@ -125,8 +125,8 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
     env_rate, _ = _env_rate(env, actions, repeat)
     shielded = {}
     if shield:
+        from crane_gym.experiments.shield import UNNAMED_BACKUPS
         from crane_gym.wrappers import StabilityShield
-        from crane_gym.wrappers.shield import BACKUPS
 
         shielded_env = StabilityShield(gymnasium.make(env_id))
         shielded_rate, interventions = _env_rate(shielded_env, actions, repeat)
@@ -137,19 +137,19 @@ def _bench_one_env(env_id: str, steps: int, repeat: int, shield: bool) -> dict[s
         without = StabilityShield(gymnasium.make(env_id), pushes=False)
         without_rate, _ = _env_rate(without, actions, repeat)
         without.close()
-        every = StabilityShield(gymnasium.make(env_id), backups=tuple(BACKUPS))
-        every_rate, every_interventions = _env_rate(every, actions, repeat)
-        every.close()
+        old = StabilityShield(gymnasium.make(env_id), backups=UNNAMED_BACKUPS)
+        old_rate, old_interventions = _env_rate(old, actions, repeat)
+        old.close()
         shielded = {
             "shielded_env_steps_per_s": shielded_rate,
             "shield_overhead_of_env_step": env_rate / shielded_rate - 1.0,
             # the same shield without its held pushes (``pushes``), timed in this run
             "shielded_env_steps_per_s_without_pushes": without_rate,
             "shield_overhead_of_env_step_without_pushes": env_rate / without_rate - 1.0,
-            # the same shield with every backup of ``BACKUPS`` (the quarter brake too)
-            "shielded_env_steps_per_s_every_backup": every_rate,
-            "shield_overhead_of_env_step_every_backup": env_rate / every_rate - 1.0,
-            "shield_interventions_per_step_every_backup": every_interventions,
+            # the same shield with half and full braking only (the default before the quarter brake)
+            "shielded_env_steps_per_s_half_full": old_rate,
+            "shield_overhead_of_env_step_half_full": env_rate / old_rate - 1.0,
+            "shield_interventions_per_step_half_full": old_interventions,
             "shield_interventions_per_step": interventions,
             "shield_predict_one_action_us": 1e6 * _best(lambda: predict(state, mass, actions[0]), 20, repeat),
             "shield_predict_81_actions_us": 1e6 * _best(lambda: predict(state, mass, grid), 5, repeat),

@@ -237,10 +237,10 @@ def test_bench_env_prints_figures(capsys):
     assert single["shield_overhead_of_env_step_without_pushes"] == pytest.approx(  # timed in the same run
         single["env_steps_per_s"] / single["shielded_env_steps_per_s_without_pushes"] - 1.0
     )
-    assert single["shield_overhead_of_env_step_every_backup"] == pytest.approx(
-        single["env_steps_per_s"] / single["shielded_env_steps_per_s_every_backup"] - 1.0
+    assert single["shield_overhead_of_env_step_half_full"] == pytest.approx(
+        single["env_steps_per_s"] / single["shielded_env_steps_per_s_half_full"] - 1.0
     )
-    assert 0.0 <= single["shield_interventions_per_step_every_backup"] <= 1.0
+    assert 0.0 <= single["shield_interventions_per_step_half_full"] <= 1.0
     assert main(["bench", "sim", "--shield"]) == 2
 
 
