@@ -20,7 +20,10 @@ and reused by the next call of the same grid (its config; ``block_commits`` in t
 says which commit ran each block), so an interrupted grid resumes and blocks run by
 separate processes (``--only-pendulum``, ``--only-regime``) come together. A grid given
 more ``episodes`` extends the blocks it finds with fewer (in the cache, or in an earlier
-result: ``--extend results/evaluation.json``), playing only the seeds they lack.
+result: ``--extend results/evaluation.json``), playing only the seeds they lack. A grid
+whose shield differs (its buffer or backups) from such a block's, all else the same,
+plays only the shielded arm and takes the unshielded arm's episodes from that block: the
+shield does not act on them.
 ``--model`` takes a run directory of ``agents.train`` (or its ``model.zip``), loaded as
 ``--policy model:DIR`` is everywhere (:mod:`crane_gym.experiments.policies`). Loading a
 model unpickles it: only load models from sources you trust.
@@ -268,16 +271,17 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
     return {"mean": float(np.mean(values)), "std": float(np.std(values)), "min": min(values), "max": max(values)}
 
 
-def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True) -> Any:
+def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True, shield: bool = True) -> Any:
     """What a block's cells depend on: the policies, the seeds, the shield's buffer and
     backups (left out where they are ``UNNAMED_BACKUPS``, as in a result saved before
     there was a choice), its pendulum and its regime (not the other blocks, nor the GIFs); without
-    ``episodes``, all but the number of seeds (a block that a longer grid extends)."""
+    ``episodes``, all but the number of seeds (a block that a longer grid extends); without
+    ``shield``, all but the buffer and backups (what its unshielded arms depend on)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
         return None
-    keep = ("agents", "baselines", "seed", "threshold_n") + (("episodes",) if episodes else ())
+    keep = ("agents", "baselines", "seed") + (("threshold_n",) if shield else ()) + (("episodes",) if episodes else ())
     key = {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
-    if not unnamed_backups(config):
+    if shield and not unnamed_backups(config):
         key["backups"] = list(config["backups"])
     return key
 
@@ -337,7 +341,9 @@ def run_grid(
     ``extend`` (an earlier ``evaluation.json``), is extended: only the seeds it lacks
     are played, appended to its records, and ``commits`` names both commits with their
     seeds; where ``pendulums`` or ``regimes`` leave such a block out, it is returned as it
-    is, with its fewer episodes (``commits``: "... only")."""
+    is, with its fewer episodes (``commits``: "... only"). A saved block that differs only
+    in the shield (buffer, backups) gives its unshielded arms: only the shielded arms are
+    played (``commits``: "HERE (shield on; shield off: THEIRS)")."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
     here = commit()
@@ -365,6 +371,13 @@ def run_grid(
         ]
         before = max(shorter, key=lambda c: c.config["episodes"], default=None)
         done = 0 if before is None else before.config["episodes"]
+        # another shield's block of the same policies and seeds: its unshielded arms
+        off_key = _block_key(config, pendulum, name, shield=False)
+        unshielded = None
+        if before is None:
+            unshielded = next(
+                (c for c in candidates if _block_key(c.config, pendulum, name, shield=False) == off_key), None
+            )
         if (pendulums is not None and pendulum not in pendulums) or (regimes is not None and name not in regimes):
             if before is not None:  # not run here: the shorter block as it is
                 blocks[key] = before.cells
@@ -384,7 +397,11 @@ def run_grid(
             if not specs:  # no model of this agent for this pendulum
                 continue
             cell: dict[str, Any] = {"policies": list(specs)}
+            if unshielded is not None:
+                cell["off"] = unshielded.cells[label]["off"]
             for arm, shield_n in (("off", None), ("on", cfg.threshold_n)):
+                if arm in cell:
+                    continue
                 old = [] if before is None else before.cells[label][arm]["records"]
                 per_model = [
                     [Episode.from_dict(r) for r in old if r.get("model", 0) == k]
@@ -416,6 +433,8 @@ def run_grid(
                 f"{before.commit} ({_seeds(cfg.seed, done)}) + {here} ({_seeds(cfg.seed + done, cfg.episodes - done)})"
             )
         )
+        if unshielded is not None:
+            ran = f"{here} (shield on; shield off: {unshielded.commit})"
         if commits is not None:
             commits[key] = ran
         if saved_path is not None:

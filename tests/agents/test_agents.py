@@ -353,6 +353,29 @@ def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, m
     assert exit_.value.code == 2 and "--backups: unknown backup 'brake_soft'" in capsys.readouterr().err
 
 
+def test_a_grid_with_another_shield_plays_only_its_shielded_arms(tmp_path, monkeypatch):
+    """A saved block that differs only in the shield (backups, buffer) gives its
+    unshielded arms, and the block's commit says so; one of other seeds does not."""
+    regimes = {"nominal": {"start_reserve_n": 50.0}}
+    grid = dict(agents={}, baselines=("zv",), regimes=regimes, episodes=1, seed=7)
+    half = evaluate.GridConfig(**grid, backups=["brake_half", "brake_full"])
+    first = evaluate.run_grid(half, 1, False, tmp_path)
+    played = []
+    real = evaluate.evaluate
+    monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: played.append(a[1]) or real(*a, **k))
+    for other in (evaluate.GridConfig(**grid), evaluate.GridConfig(**{**grid, "threshold_n": 15.0})):
+        played.clear()
+        commits = {}
+        cells = evaluate.run_grid(other, 1, False, tmp_path, commits=commits)
+        (key,) = cells
+        assert played == [other.threshold_n]  # the shielded arm only
+        assert cells[key]["zv"]["off"] == json.loads(json.dumps(first[key]["zv"]["off"]))
+        assert "(shield on; shield off: " in commits[key]
+    played.clear()
+    evaluate.run_grid(evaluate.GridConfig(**{**grid, "seed": 8}), 1, False, tmp_path)
+    assert played == [None, 20.0]  # other seeds: both arms
+
+
 def test_extend_rejects_a_file_that_is_not_a_grid_result(tmp_path, capsys):
     bad = tmp_path / "x.json"
     bad.write_text("[1]")
