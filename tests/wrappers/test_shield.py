@@ -15,6 +15,8 @@ from crane_gym.wrappers import StabilityShield
 from crane_gym.wrappers.shield import BACKUPS, DEFAULT_THRESHOLD_N, ShieldState
 
 DANGER = {"payload_mass": 2.2, "alpha": 0.1, "beta": 0.0, "heading": 0.0}  # limit ~2.4 kg here at rest
+#: The default backups before the quarter brake joined them (``UNNAMED_BACKUPS``).
+HALF_FULL = ("brake_half", "brake_full")
 #: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 60 N of
 #: holding-load reserve at rest (the shield's buffer is 50 N), 15 and 13 deg of margin.
 SIDE = {
@@ -688,10 +690,10 @@ def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
     """A replay brakes at the fraction whose brake is now predicted safest; where both are
     predicted alike (within FALLBACK_TIE_N), at the one nearer the last action (here the
     half brake: full braking saturates the drive's step). The predictions of the brakes
-    are set: full braking ``ahead`` newtons above half braking."""
+    are set: full braking ``ahead`` newtons above half braking (the two backups alone)."""
     from crane_gym.wrappers.shield import BACKUPS
 
-    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), backups=("brake_half", "brake_full"))
     env.reset(seed=0, options=SIDE["single"])
     for _ in range(3):
         env.step(np.array([0.2, 0.0, 0.0, 0.0], np.float32))
@@ -717,9 +719,10 @@ def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
 
 
 def _replaying(monkeypatch, steps=3, drive=0.2):
-    """A shielded crane (SIDE, single) after ``steps`` certified steps of ``drive``, made
-    so that nothing new certifies (the filter replays); its shield, state and mass."""
-    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"))
+    """A shielded crane (SIDE, single; half and full braking, ``HALF_FULL``) after
+    ``steps`` certified steps of ``drive``, made so that nothing new certifies (the filter
+    replays); its shield, state and mass."""
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), backups=HALF_FULL)
     env.reset(seed=0, options=SIDE["single"])
     for _ in range(steps):
         env.step(np.array([drive, 0.0, 0.0, 0.0], np.float32))
@@ -847,7 +850,8 @@ def test_the_report_names_the_checks_the_proposal_failed(pendulum):
     from crane_gym.wrappers.shield import REFUSALS, SETTLED_SLACK_N
 
     env_id = "MobileBoomCrane-v0" if pendulum == "single" else "MobileBoomCraneDoublePendulum-v0"
-    env = StabilityShield(gymnasium.make(env_id, payload_mass_range=(1.5, 2.5)))
+    # half and full braking: with the quarter brake too no proposal of this episode fails "level"
+    env = StabilityShield(gymnasium.make(env_id, payload_mass_range=(1.5, 2.5)), backups=HALF_FULL)
     f = env.shield
     seen, counted = set(), {}
     original = f.filter_batch
@@ -961,8 +965,12 @@ def test_a_held_push_is_rolled_out_held_then_braked():
 def _swinging_at_rest(pushes=True):
     """SIDE (single) at rest with its payload swinging (a slew pulse, unshielded), the
     buffer halfway between standing still's prediction and the reserve at rest; the
-    shielded env (no recovery, the level the buffer itself) and the two reserves."""
-    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), recovery_fraction=0.0, recover=False, pushes=pushes)
+    shielded env (no recovery, the level the buffer itself; half and full braking: with the
+    quarter brake too the pushes brake gently and the half brake asked for is refused as a
+    step at most steps) and the two reserves."""
+    env = StabilityShield(
+        gymnasium.make("MobileBoomCrane-v0"), recovery_fraction=0.0, recover=False, pushes=pushes, backups=HALF_FULL
+    )
     env.reset(seed=0, options=SIDE["single"])
     shield, base = env.shield, env.unwrapped
     for a in [1.0] * 12 + [-1.0] * 12:
