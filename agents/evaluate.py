@@ -325,7 +325,7 @@ def run_grid(
     pendulums: tuple[str, ...] | None = None,
     regimes: tuple[str, ...] | None = None,
     commits: dict[str, str] | None = None,
-    extend: dict[str, Any] | None = None,
+    extend: dict[str, Any] | list[dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """Every block (pendulum and regime) and cell: for the agents, each training seed on
     the same evaluation seeds (summaries per seed, their spread, and all episodes
@@ -338,7 +338,7 @@ def run_grid(
     blocks (the others: from the cache, or left out).
 
     A saved block with fewer episodes (the same first seed), from the cache or from
-    ``extend`` (an earlier ``evaluation.json``), is extended: only the seeds it lacks
+    ``extend`` (an earlier ``evaluation.json``, or a list of them), is extended: only the seeds it lacks
     are played, appended to its records, and ``commits`` names both commits with their
     seeds; where ``pendulums`` or ``regimes`` leave such a block out, it is returned as it
     is, with its fewer episodes (``commits``: "... only"). A saved block that differs only
@@ -354,9 +354,10 @@ def run_grid(
         if saved_path is not None and saved_path.is_file():
             data = json.loads(saved_path.read_text())
             candidates.append(_Saved(data["cells"], data.get("config"), data.get("commit", "unknown")))
-        if extend is not None and key in extend.get("cells", {}):
-            ran_at = extend.get("block_commits", {}).get(key, extend.get("commit", "unknown"))
-            candidates.append(_Saved(extend["cells"][key], extend.get("config"), ran_at))
+        for earlier in [] if extend is None else [extend] if isinstance(extend, dict) else extend:
+            if key in earlier.get("cells", {}):
+                ran_at = earlier.get("block_commits", {}).get(key, earlier.get("commit", "unknown"))
+                candidates.append(_Saved(earlier["cells"][key], earlier.get("config"), ran_at))
         same = [c for c in candidates if _block_key(c.config, pendulum, name) == _block_key(config, pendulum, name)]
         if same:
             blocks[key] = same[0].cells
@@ -726,9 +727,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--extend",
         type=Path,
+        action="append",
         metavar="EVALUATION_JSON",
-        help="--grid: reuse the blocks of this earlier result that ran fewer episodes of the same grid "
-        "from the same first seed; only the seeds they lack are played",
+        help="--grid: an earlier result (repeatable): its blocks of the same grid are reused, those with fewer "
+        "episodes from the same first seed extended (only the seeds they lack are played), and those of "
+        "another shield give their unshielded arms",
     )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
@@ -751,7 +754,7 @@ def main(argv: list[str] | None = None) -> int:
             regimes = tuple(args.only_regime) if args.only_regime else None
             commits: dict[str, str] = {}
             cache_dir = None if str(cache) == "none" else cache
-            extend = None if args.extend is None else read_result(args.extend, "--extend")
+            extend = [read_result(path, "--extend") for path in args.extend or ()]
             cells = run_grid(cfg, args.workers, progress, cache_dir, only, regimes, commits, extend)
             missing = [key for key, _, _ in cfg.blocks() if key not in cells]
             if missing:

@@ -374,6 +374,15 @@ def test_a_grid_with_another_shield_plays_only_its_shielded_arms(tmp_path, monke
     played.clear()
     evaluate.run_grid(evaluate.GridConfig(**{**grid, "seed": 8}), 1, False, tmp_path)
     assert played == [None, 20.0]  # other seeds: both arms
+    # from earlier results (``--extend``, repeatable), without a cache
+    earlier = json.loads(
+        json.dumps({"command": "t", "commit": "abc1234", "config": evaluate.asdict(half), "cells": first})
+    )
+    other = json.loads(json.dumps({**earlier, "config": {**earlier["config"], "seed": 8}}))
+    played.clear()
+    commits = {}
+    cells = evaluate.run_grid(evaluate.GridConfig(**grid), 1, False, None, commits=commits, extend=[other, earlier])
+    assert played == [20.0] and commits[key].endswith("shield off: abc1234)")
 
 
 def test_extend_rejects_a_file_that_is_not_a_grid_result(tmp_path, capsys):
