@@ -5,7 +5,9 @@
 # runs/eval_cache/grid/ and reused: `--only-pendulum single` and `--only-pendulum double`
 # can run in two processes, and a last call without it writes everything. The committed
 # result ran 100 episodes first and was then extended to 200, playing only the seeds
-# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs).
+# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs),
+# with `backups: [brake_half, brake_full]`. With the quarter brake (below) 3 of the 6 blocks
+# are rerun so far: results/evaluation_quarter/README.md says how, and how to finish.
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
   # the best agents, trained without the shield: fine-tuned with the exploration re-opened
