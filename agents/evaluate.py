@@ -36,6 +36,7 @@ import json
 import math
 import shlex
 import sys
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -325,7 +326,7 @@ def run_grid(
     pendulums: tuple[str, ...] | None = None,
     regimes: tuple[str, ...] | None = None,
     commits: dict[str, str] | None = None,
-    extend: dict[str, Any] | list[dict[str, Any]] | None = None,
+    extend: Sequence[dict[str, Any]] = (),
 ) -> dict[str, Any]:
     """Every block (pendulum and regime) and cell: for the agents, each training seed on
     the same evaluation seeds (summaries per seed, their spread, and all episodes
@@ -338,7 +339,7 @@ def run_grid(
     blocks (the others: from the cache, or left out).
 
     A saved block with fewer episodes (the same first seed), from the cache or from
-    ``extend`` (an earlier ``evaluation.json``, or a list of them), is extended: only the seeds it lacks
+    ``extend`` (earlier ``evaluation.json`` results), is extended: only the seeds it lacks
     are played, appended to its records, and ``commits`` names both commits with their
     seeds; where ``pendulums`` or ``regimes`` leave such a block out, it is returned as it
     is, with its fewer episodes (``commits``: "... only"). A saved block that differs only
@@ -354,7 +355,7 @@ def run_grid(
         if saved_path is not None and saved_path.is_file():
             data = json.loads(saved_path.read_text())
             candidates.append(_Saved(data["cells"], data.get("config"), data.get("commit", "unknown")))
-        for earlier in [] if extend is None else [extend] if isinstance(extend, dict) else extend:
+        for earlier in extend:
             if key in earlier.get("cells", {}):
                 ran_at = earlier.get("block_commits", {}).get(key, earlier.get("commit", "unknown"))
                 candidates.append(_Saved(earlier["cells"][key], earlier.get("config"), ran_at))
@@ -374,11 +375,8 @@ def run_grid(
         done = 0 if before is None else before.config["episodes"]
         # another shield's block of the same policies and seeds: its unshielded arms
         off_key = _block_key(config, pendulum, name, shield=False)
-        unshielded = None
-        if before is None:
-            unshielded = next(
-                (c for c in candidates if _block_key(c.config, pendulum, name, shield=False) == off_key), None
-            )
+        same_off = [c for c in candidates if _block_key(c.config, pendulum, name, shield=False) == off_key]
+        unshielded = same_off[0] if same_off and before is None else None
         if (pendulums is not None and pendulum not in pendulums) or (regimes is not None and name not in regimes):
             if before is not None:  # not run here: the shorter block as it is
                 blocks[key] = before.cells

@@ -288,7 +288,7 @@ def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tm
     real = evaluate.evaluate
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: played.append(a[2:4]) or real(*a, **k))
     commits: dict[str, str] = {}
-    cells = evaluate.run_grid(longer, 1, False, tmp_path, commits=commits, extend=json.loads(json.dumps(earlier)))
+    cells = evaluate.run_grid(longer, 1, False, tmp_path, commits=commits, extend=[json.loads(json.dumps(earlier))])
     assert played == [(1, 8), (1, 8)]  # shield off and on: the second seed only
     assert commits["single / nominal"].startswith("old (seeds 7-7) + ")
     for arm in ("off", "on"):
@@ -298,7 +298,7 @@ def test_a_longer_grid_extends_an_earlier_result_with_only_the_seeds_it_lacks(tm
     # a call that leaves the block out returns the earlier one as it is, saying so
     kept: dict[str, str] = {}
     as_is = evaluate.run_grid(
-        longer, 1, False, None, pendulums=(), commits=kept, extend=json.loads(json.dumps(earlier))
+        longer, 1, False, None, pendulums=(), commits=kept, extend=[json.loads(json.dumps(earlier))]
     )
     assert as_is == json.loads(json.dumps(earlier["cells"])) and kept == {"single / nominal": "old (seeds 7-7 only)"}
     data = {"command": "t", "commit": "new", "block_commits": kept, "config": evaluate.asdict(longer), "cells": as_is}

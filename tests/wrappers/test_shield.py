@@ -11,12 +11,13 @@ import pytest
 
 import crane_gym  # noqa: F401  (registers the ids)
 from crane_gym.experiments.policies import scripted as load_policy
+from crane_gym.experiments.shield import UNNAMED_BACKUPS
 from crane_gym.wrappers import StabilityShield
 from crane_gym.wrappers.shield import BACKUPS, DEFAULT_THRESHOLD_N, ShieldState
 
 DANGER = {"payload_mass": 2.2, "alpha": 0.1, "beta": 0.0, "heading": 0.0}  # limit ~2.4 kg here at rest
-#: The default backups before the quarter brake joined them (``UNNAMED_BACKUPS``).
-HALF_FULL = ("brake_half", "brake_full")
+#: The default backups before the quarter brake joined them.
+HALF_FULL = UNNAMED_BACKUPS
 #: Heavy payloads with the boom out to the side, over the short (b_c) axis: about 60 N of
 #: holding-load reserve at rest (the shield's buffer is 50 N), 15 and 13 deg of margin.
 SIDE = {
@@ -598,7 +599,7 @@ def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
                 assert bound > sampled - 10.0, (alpha, beta, amplitude, bound, sampled)
 
 
-@pytest.mark.parametrize("backups", [("brake_half", "brake_full"), tuple(BACKUPS)], ids=["half_full", "all"])
+@pytest.mark.parametrize("backups", [HALF_FULL, tuple(BACKUPS)], ids=["half_full", "all"])
 def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
     """filter_batch over several cranes = filter on each; the fast vector env's shield
     filters its envs as the single-crane filter does on the same states (with half and
@@ -627,7 +628,7 @@ def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
         # longer brake, the quarter's, reaches past the min of some cranes: by 3e-5 N here)
         one_reserve, batch_reserve = r["predicted_reserve_n"][0], report["predicted_reserve_n"][i]
         assert batch_reserve <= one_reserve + 1e-9 and one_reserve - batch_reserve < 1e-3
-        if backups == ("brake_half", "brake_full"):  # here the horizons reach the same worst sample
+        if backups == HALF_FULL:  # here the horizons reach the same worst sample
             assert one_reserve == pytest.approx(batch_reserve, abs=1e-6)
         assert r["backup"][0] == report["backup"][i]
     assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (5,)
@@ -693,7 +694,7 @@ def test_a_replay_brakes_at_the_fraction_predicted_safest(monkeypatch, ahead):
     are set: full braking ``ahead`` newtons above half braking (the two backups alone)."""
     from crane_gym.wrappers.shield import BACKUPS
 
-    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), backups=("brake_half", "brake_full"))
+    env = StabilityShield(gymnasium.make("MobileBoomCrane-v0"), backups=HALF_FULL)
     env.reset(seed=0, options=SIDE["single"])
     for _ in range(3):
         env.step(np.array([0.2, 0.0, 0.0, 0.0], np.float32))
