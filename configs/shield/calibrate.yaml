@@ -9,3 +9,8 @@ held_out_episodes: 25   # per policy x pendulum at the chosen buffer (seeds 1000
 payload_mass: [1.5, 2.5]  # kg: the heavy half of the default range
 seed: 0
 held_out_seed: 10000
+# The shield calibrated: its settings (each the default, stated). results/shield/calibration.json
+# ran at bacf887, before the held pushes and the quarter brake (results/shield/README.md).
+recover: true
+pushes: true
+backups: [brake_quarter, brake_half, brake_full]

@@ -277,6 +277,15 @@ def _names(value: Any, field: str, choices: Sequence[str] | None) -> tuple[str, 
     return tuple(value)
 
 
+def _shield_settings(cfg: Any) -> None:
+    """A config's ``recover``, ``pushes`` (booleans) and ``backups`` (``backup_names``)
+    checked, a bad one a ``ConfigError`` naming it; ``backups`` set gentlest first."""
+    for name in ("recover", "pushes"):
+        if not isinstance(getattr(cfg, name), bool):
+            raise ConfigError(name, f"expected true or false, got {getattr(cfg, name)!r}")
+    object.__setattr__(cfg, "backups", backup_names(cfg.backups))
+
+
 @dataclass(frozen=True)
 class EvalConfig:
     """``configs/shield/*.yaml`` for ``shield-eval-all``: every policy x pendulum cell,
@@ -300,10 +309,7 @@ class EvalConfig:
     against: str | tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        for name in ("recover", "pushes"):
-            if not isinstance(getattr(self, name), bool):
-                raise ConfigError(name, f"expected true or false, got {getattr(self, name)!r}")
-        object.__setattr__(self, "backups", backup_names(self.backups))
+        _shield_settings(self)
         if self.fast_envs is not None:
             as_int(self.fast_envs, "fast_envs")
         models_only = isinstance(self.policies, (list, tuple)) and not self.policies and self.models
@@ -357,8 +363,12 @@ class CalibrationConfig:
     payload_mass: tuple[float, float] = (1.5, 2.5)
     seed: int = 0  #: calibration seeds seed.., held-out seeds held_out_seed..
     held_out_seed: int = 10_000
+    recover: bool = DEFAULT_RECOVER  #: the calibrated shield's recovery below the buffer (``SafetyFilter``)
+    pushes: bool = DEFAULT_PUSHES  #: the calibrated shield's held pushes (``SafetyFilter``)
+    backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the calibrated shield's backups (``SafetyFilter``, ``BACKUPS``)
 
     def __post_init__(self) -> None:
+        _shield_settings(self)
         t = self.thresholds_n
         if isinstance(t, str) or not isinstance(t, (list, tuple)) or not t:
             raise ConfigError("thresholds_n", f"expected a non-empty list of newtons, got {t!r}")
@@ -384,11 +394,12 @@ def _cells(policies: Sequence[str], pendulums: Sequence[str]) -> list[tuple[str,
 def calibrate(cfg: CalibrationConfig, workers: int = 2, progress: bool = True) -> dict[str, Any]:
     """The smallest buffer of ``cfg.thresholds_n`` under which no calibration episode
     bucks (each threshold's batch stops at its first bucking), then that buffer on the
-    held-out seeds."""
+    held-out seeds; the shield's other settings (recovery, pushes, backups) are ``cfg``'s."""
+    shield = (cfg.recover, cfg.pushes, cfg.backups)
     tried, chosen = [], None
     for threshold in cfg.thresholds_n:
         jobs = [
-            Job(pend, pol, cfg.payload_mass, threshold, s)
+            Job(pend, pol, cfg.payload_mass, threshold, s, *shield)
             for pend, pol in _cells(cfg.policies, cfg.pendulums)
             for s in range(cfg.seed, cfg.seed + cfg.episodes)
         ]
@@ -403,7 +414,7 @@ def calibrate(cfg: CalibrationConfig, workers: int = 2, progress: bool = True) -
         held = {}
         for pend, pol in _cells(cfg.policies, cfg.pendulums):
             seeds = range(cfg.held_out_seed, cfg.held_out_seed + cfg.held_out_episodes)
-            jobs = [Job(pend, pol, cfg.payload_mass, chosen, s) for s in seeds]
+            jobs = [Job(pend, pol, cfg.payload_mass, chosen, s, *shield) for s in seeds]
             held[f"{pend}/{pol}"] = summarize(
                 run_parallel(run_episode, jobs, workers, f"held-out {pend} {pol}", progress)
             )

@@ -447,12 +447,37 @@ def test_configs_are_validated(tmp_path):
         ("episodes: 0", "episodes"),
         ("payload_mass: [2, 1]", "payload_mass"),
         ("held_out_seed: 3", "held_out_seed"),
+        ("pushes: 1", "pushes"),
+        ("backups: [brake_soft]", "backups"),
         ("bogus: 1", "bogus"),
     ):
         path = tmp_path / "c.yaml"
         path.write_text(text + "\n")
         with pytest.raises(ConfigError, match=field.replace("[", r"\[").replace("]", r"\]")):
             load_config(CalibrationConfig, path)
+
+
+def test_calibration_runs_the_shield_its_config_names(monkeypatch):
+    """``shield-calibrate`` calibrates the shield of its config (recovery, pushes,
+    backups), on every calibration and held-out episode, and its result records them."""
+    from crane_gym.experiments import shield as experiments
+    from crane_gym.experiments.shield import CalibrationConfig, calibrate
+
+    seen = []
+
+    def fake_run_parallel(fn, jobs, workers, desc, progress, stop=None):
+        seen.extend(jobs)
+        return [experiments.Episode(j.seed, "delivered", 1, 0.04, 0.0, 10.0, 2.0) for j in jobs]
+
+    monkeypatch.setattr(experiments, "run_parallel", fake_run_parallel)
+    cfg = CalibrationConfig(
+        thresholds_n=(15.0,), policies=("random",), pendulums=("single",), episodes=2, held_out_episodes=1,
+        recover=False, pushes=False, backups=("brake_full", "brake_half"),
+    )  # fmt: skip
+    result = calibrate(cfg, workers=1, progress=False)
+    assert result["chosen_threshold_n"] == 15.0 and len(seen) == 3
+    assert {(j.recover, j.pushes, j.backups) for j in seen} == {(False, False, ("brake_half", "brake_full"))}
+    assert result["config"]["backups"] == ("brake_half", "brake_full") and result["config"]["pushes"] is False
 
 
 # ---------------------------------------------------------------------- shield v2
