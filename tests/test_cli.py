@@ -161,6 +161,9 @@ def test_bench_fast_prints_the_ratio(capsys):
         assert code == 0 and d["shield_overhead_of_env_step"] == pytest.approx(
             d["fast_env_steps_per_s"] / d["shielded_fast_env_steps_per_s"] - 1.0
         )
+        assert d["shield_overhead_of_env_step_all_at_once"] == pytest.approx(
+            d["fast_env_steps_per_s"] / d["shielded_fast_env_steps_per_s_all_at_once"] - 1.0
+        )
 
 
 def test_only_user_errors_exit_2(capsys, monkeypatch):

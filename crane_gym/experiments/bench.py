@@ -183,9 +183,12 @@ def bench_env(steps: int, repeat: int, shield: bool = False) -> dict[str, Any]:
     return {env_id: _bench_one_env(env_id, steps, repeat, shield) for env_id in crane_gym.ENV_IDS}
 
 
-def _fast_rate(env_id: str, num_envs: int, steps: int, repeat: int, shield: bool = False) -> float:
+def _fast_rate(
+    env_id: str, num_envs: int, steps: int, repeat: int, shield: bool = False, all_at_once: bool = False
+) -> float:
     """Env steps/s of the fast vector env under random actions (autoresets included);
-    with ``shield``, through :class:`~crane_gym.wrappers.VectorStabilityShield`."""
+    with ``shield``, through :class:`~crane_gym.wrappers.VectorStabilityShield`
+    (``all_at_once``: its search predicting every candidate at once, ``search_first``)."""
     import gymnasium
 
     from crane_gym.wrappers import VectorStabilityShield
@@ -193,6 +196,8 @@ def _fast_rate(env_id: str, num_envs: int, steps: int, repeat: int, shield: bool
     envs = gymnasium.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point")
     if shield:
         envs = VectorStabilityShield(envs)
+        if all_at_once:
+            envs.shield.search_first = None
     actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, num_envs, 4)).astype(np.float32)
     envs.reset(seed=0)
 
@@ -261,6 +266,10 @@ def bench_fast(steps: int, repeat: int, num_envs: int, ppo_steps: int = 0, shiel
             shielded = _fast_rate(fast_id, num_envs, steps, repeat, shield=True)
             out[pendulum]["shielded_fast_env_steps_per_s"] = shielded
             out[pendulum]["shield_overhead_of_env_step"] = fast / shielded - 1.0
+            # the same shield's search without its tiers (``search_first``), timed in this run
+            every = _fast_rate(fast_id, num_envs, steps, repeat, shield=True, all_at_once=True)
+            out[pendulum]["shielded_fast_env_steps_per_s_all_at_once"] = every
+            out[pendulum]["shield_overhead_of_env_step_all_at_once"] = fast / every - 1.0
     out.update(out["single"])
     if ppo_steps:
         out.update(_ppo_fps(next(iter(crane_gym.FAST_ENV_IDS)), num_envs, ppo_steps))

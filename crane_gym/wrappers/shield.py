@@ -110,7 +110,8 @@ not change a prediction): the proposal
 scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at full
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,
-normalized actions) is executed; if none is certified, the backup of the last
+normalized actions) is executed (in a batch the nearest are predicted first, and the rest
+only where none of them certifies: ``SEARCH_FIRST``, the same decisions); if none is certified, the backup of the last
 certified plan is *replayed* (``replay``): braking at the fraction whose brake,
 sustained (half braking followed by half braking, full by full: a half brake followed
 by full braking would tie with full braking at every step, and put braking off), is
@@ -295,6 +296,13 @@ DEFAULT_PUSHES = True
 #: With ``pushes``: the switch times [control steps] of the pushes, each driving the base,
 #: the slew or the luff alone (either sign) before its backup brakes.
 PUSH_STEPS = (5, 9, 13)
+#: The search predicts each crane's this many nearest candidates first and the others only
+#: where none of those is certified (``SafetyFilter.search_first``, ``_tiered_predict``:
+#: the same decisions, fewer plans predicted), in batches of at least
+#: ``SEARCH_MIN_CRANES`` cranes (one crane's search costs about as much either way:
+#: results/shield/README.md, "a tiered search").
+SEARCH_FIRST = 2
+SEARCH_MIN_CRANES = 8
 
 
 def backup_names(backups: Any, field: str = "backups") -> tuple[str, ...]:
@@ -474,6 +482,9 @@ class SafetyFilter:
         replayable = self.fractions >= REPLAY_MIN_FRACTION  # a replay's brakes (gentler ones: _search's rule)
         self._replayable = replayable if replayable.any() else np.ones_like(replayable)
         self.model = StabilityModel(params)
+        #: how many nearest candidates the search predicts first (``SEARCH_FIRST``); None:
+        #: every candidate at once. A matter of speed only: the decisions do not depend on it
+        self.search_first: int | None = SEARCH_FIRST
         self.scale = np.array([limits.accel, limits.steer_rate, limits.slew_accel, limits.luff_accel])
         self._plan = np.full(1, -1)  # per crane: index into self.backups of its certified plan, -1: none
         self._held = np.zeros((1, 4))  # per crane: the action its certified plan holds before the switch
@@ -546,6 +557,7 @@ class SafetyFilter:
         ring: float,
         stop: float | None = None,
         hold: np.ndarray | None = None,
+        switches: np.ndarray | None = None,
     ) -> tuple[Drive, np.ndarray, np.ndarray]:
         """The driven motion of each row of ``s`` under its action ``cmd`` (R, 4) held for
         ``hold`` (R,) [s] (the switch time; default one control step), then its backup:
@@ -554,7 +566,9 @@ class SafetyFilter:
         of acceleration amplified by the tyre springs' overshoot (``kick_overshoot``);
         rows 2..T: the end of the first step, then every ``STRIDE`` steps (and each
         row's switch) until the slowest comes to rest (``stop`` [s] after the first step,
-        when given: the horizon of a larger batch) and ``ring`` seconds more.
+        when given: the horizon of a larger batch) and ``ring`` seconds more; every row is
+        also sampled at each row's switch (``switches`` [control steps], when given: those
+        of a larger batch, each row's among them).
         Returns the motion (T + 2, R), the sample times (T + 2, R) [s] and, per row, the
         index among rows 2.. of its switch."""
         lim, dt = self.limits, self.dt
@@ -564,7 +578,7 @@ class SafetyFilter:
         # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
         steps = np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)
         switch = np.rint(h / dt).astype(int)
-        steps = np.union1d(steps, switch)
+        steps = np.union1d(steps, switch if switches is None else switches)
         t = np.concatenate(
             [np.full((1, len(h)), dt), h[None], np.broadcast_to(dt * steps[:, None], (len(steps), len(h)))]
         )
@@ -687,15 +701,16 @@ class SafetyFilter:
         stop: float | None = None,
         ring: float | None = None,
         hold: np.ndarray | None = None,
+        switches: np.ndarray | None = None,
     ) -> Prediction:
         """The :class:`Prediction` of each row of ``s`` under its action ``cmd`` (R, 4) [SI]
         and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
-        ``hold`` (R,) [s]: the switch time (``_rollout``).
+        ``hold`` (R,) [s]: the switch time; ``switches``: the batch's (``_rollout``).
         The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
         by crane."""
         p = self.params
         ring = self._ring(s) if ring is None else ring
-        drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold)
+        drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold, switches)
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
         cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np)
@@ -916,13 +931,21 @@ class SafetyFilter:
         return np.char.rstrip(out, "+")
 
     def _predict(
-        self, s: ShieldState, candidates: np.ndarray, mask: np.ndarray | None = None, holds: np.ndarray | None = None
+        self,
+        s: ShieldState,
+        candidates: np.ndarray,
+        mask: np.ndarray | None = None,
+        holds: np.ndarray | None = None,
+        grid: np.ndarray | None = None,
     ) -> Prediction:
         """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup,
         each field (N, C, backups); ``holds`` (N, C) or (C,): each candidate's switch time
         in control steps (default 1). Only the plans where ``mask`` (N, C, backups) is true are
         predicted (the others: reserves -inf, swing +inf), over the horizon of all of
-        them, so a plan's prediction does not depend on the mask."""
+        them, so a plan's prediction does not depend on the mask, and sampled at the
+        switch times of the plans where ``grid`` (default ``mask``; it must include
+        ``mask``) is true: the plans of one ``grid`` are predicted alike in calls with
+        different masks."""
         n, c, _ = candidates.shape
         k = len(self.fractions)
         rows = np.repeat(candidates.reshape(-1, 4), k, axis=0) * self.scale
@@ -934,9 +957,11 @@ class SafetyFilter:
             return Prediction(*(x.reshape(n, c, k) for x in out))
         stop, ring = self._first_step(s.take(crane), rows, braking, hold)[-1], self._ring(s)
         sel = np.flatnonzero(np.asarray(mask).reshape(-1))
+        sampled = sel if grid is None else np.flatnonzero(np.asarray(grid).reshape(-1))
+        switches = np.unique(np.rint(hold[sampled] / self.dt).astype(int))
         out = [np.full(n * c * k, np.inf if f == "swing" else -np.inf) for f in Prediction._fields]
         if sel.size:
-            part = self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring, hold=hold[sel])
+            part = self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring, hold[sel], switches)
             for full, x in zip(out, part, strict=True):
                 full[sel] = x
         return Prediction(*(x.reshape(n, c, k) for x in out))
@@ -1023,7 +1048,10 @@ class SafetyFilter:
         if self.pushes:
             smooth[:, cont] &= going[:, None]  # only a plan that still holds its action goes on
             mask[:, cont] = going[:, None]
-        pred = self._predict(s, candidates, mask, holds)
+        distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
+        recovering_below = np.zeros(candidates.shape[:2], bool)
+        recovering_below[:, first_rec:first_push] = (at_rest < self.threshold_n)[:, None]
+        pred = self._tiered_predict(s, candidates, holds, mask, smooth, distance, recovering_below, level, room, keep)
         reserve, margin = pred.reserve, pred.margin
         # each candidate's backup: the gentlest that certifies it, else the most stable
         ok = self._barriers(pred, level, room, keep) & smooth
@@ -1033,7 +1061,6 @@ class SafetyFilter:
         if self.pushes:
             best[:, cont] = np.where(going, best[:, cont], -np.inf)
         certified = ok.any(axis=2)
-        distance = np.linalg.norm(candidates - proposed[:, None], axis=2)
         any_certified = certified.any(axis=1)
         choice = np.argmin(np.where(certified, distance, np.inf), axis=1)
         # nothing certified: the most stable (within FALLBACK_TIE_N), nearest to full braking
@@ -1095,6 +1122,46 @@ class SafetyFilter:
             new_held,
             new_left,
         )
+
+    def _tiered_predict(
+        self,
+        s: ShieldState,
+        candidates: np.ndarray,
+        holds: np.ndarray,
+        mask: np.ndarray,
+        smooth: np.ndarray,
+        distance: np.ndarray,
+        also: np.ndarray,
+        level: np.ndarray,
+        room: np.ndarray,
+        keep: np.ndarray,
+    ) -> Prediction:
+        """``_predict(s, candidates, mask, holds)`` where :meth:`_search` reads it, in two
+        tiers (``search_first``): first each crane's nearest smooth candidates (every one
+        within the ``search_first``-th smallest ``distance`` to the proposal, ties
+        included) and those of ``also`` (N, C) (the recovery candidates of a crane below
+        the buffer: they may override); then the rest of ``mask``, only for the cranes
+        none of whose nearest candidates is certified. Where one is, the nearest certified
+        candidate is among them (a farther one is not chosen, and an unsmooth one is
+        never certified), and the other plans are read only where none is (the replay,
+        the most stable candidate): the search decides as if all were predicted, and the
+        plans predicted are predicted alike (``_predict``'s ``grid``: the same samples;
+        the same to the last bits but for those of numpy's vectorized sin, cos and exp,
+        which depend on an element's place in its array: within 1e-9 N, tested).
+        """
+        first_n = self.search_first
+        if first_n is None or candidates.shape[1] <= first_n or s.n < SEARCH_MIN_CRANES:
+            return self._predict(s, candidates, mask, holds)
+        reach = np.sort(np.where(smooth.any(axis=2), distance, np.inf), axis=1)[:, first_n - 1]
+        near = distance <= reach[:, None]
+        first = mask & (near | also)[..., None]
+        pred = self._predict(s, candidates, first, holds, grid=mask)
+        found = (self._barriers(pred, level, room, keep) & smooth & near[..., None]).any(axis=(1, 2))
+        later = mask & ~first & ~found[:, None, None]
+        if not later.any():
+            return pred
+        more = self._predict(s, candidates, later, holds, grid=mask)
+        return Prediction(*(np.where(later, b, a) for a, b in zip(pred, more, strict=True)))
 
     def _push_candidates(self, allowed: np.ndarray) -> list[tuple[np.ndarray, int]]:
         """With ``pushes``: (N, 4) actions driving the base, the slew or the luff alone,

@@ -1183,3 +1183,51 @@ def test_a_replay_brakes_gently_where_the_gentle_brake_is_predicted_far_safer(se
     episode, replays = _replays(("single", seed, steps))
     assert episode.outcome != "bucking"
     assert any(f < REPLAY_MIN_FRACTION for f, _ in replays)
+
+
+def test_the_tiered_search_decides_as_the_search_of_every_candidate(monkeypatch):
+    """``search_first`` (the nearest candidates predicted first, the rest only where none
+    of them certifies) is a matter of speed: in lockstep on the same states, batches of
+    the fast vector env with random actions, both filters execute the same actions with
+    the same reports (the predicted reserves to 1e-9 N); both tiers were used."""
+    from crane_gym.wrappers import SafetyFilter, VectorStabilityShield
+
+    calls: dict[int, int] = {}
+    predict = SafetyFilter._predict
+
+    def counted(self, *args, **kwargs):
+        calls[id(self)] = calls.get(id(self), 0) + 1
+        return predict(self, *args, **kwargs)
+
+    monkeypatch.setattr(SafetyFilter, "_predict", counted)
+    n = 16
+    envs = VectorStabilityShield(
+        gymnasium.make_vec(
+            "MobileBoomCraneFast-v0", num_envs=n, vectorization_mode="vector_entry_point", payload_mass_range=(0.5, 2.5)
+        )
+    )
+    envs.reset(seed=11)
+    base = envs.base
+    every, tiered = (SafetyFilter(base.params, base.limits, base.dt) for _ in range(2))
+    every.search_first = None
+    assert tiered.search_first is not None
+    rng = np.random.default_rng(1)
+    ended, per_step = np.zeros(n, bool), []
+    for _ in range(12):
+        state, actions = envs.state(), rng.uniform(-1, 1, (n, 4))
+        before = calls.get(id(tiered), 0)
+        e_every, r_every = every.filter_batch(state, actions)
+        e_tiered, r_tiered = tiered.filter_batch(state, actions)
+        per_step.append((calls[id(tiered)] - before, int((r_tiered["refused"] != "").sum())))
+        np.testing.assert_array_equal(e_tiered, e_every)
+        for key in r_every:
+            if key in ("predicted_reserve_n", "predicted_margin_deg"):
+                np.testing.assert_allclose(r_tiered[key], r_every[key], atol=1e-9, err_msg=key)
+            else:
+                np.testing.assert_array_equal(r_tiered[key], r_every[key], err_msg=key)
+        *_, terminated, truncated, _ = envs.env.step(e_tiered.astype(np.float32))
+        every.reset(ended)
+        tiered.reset(ended)
+        ended = np.asarray(terminated | truncated)
+    # searches of 8 cranes or more, settled by the nearest (2 calls) and by all (3 calls)
+    assert {2, 3} <= {k for k, refused in per_step if refused >= 8}, per_step
