@@ -112,8 +112,23 @@ def configuration(
     ``phi``/``theta``: longitudinal/lateral swing of the (upper) cable in the cart frame;
     ``phi2``/``theta2``: lower segment relative to the upper one (double pendulum only).
     """
-    cart = (p.l_com, p.b_com, 2 * p.r)
     boom, tip = boom_tip(p, alpha, beta, xp)
+    return hanging(p, boom, tip, phi, theta, phi2, theta2, xp)
+
+
+def hanging(
+    p: CraneParams,
+    boom: Vec3,
+    tip: Vec3,
+    phi: Any = 0.0,
+    theta: Any = 0.0,
+    phi2: Any = 0.0,
+    theta2: Any = 0.0,
+    xp: ModuleType = math,
+) -> Configuration:
+    """:func:`configuration` from the boom's centre of mass and tip (:func:`boom_tip`),
+    already computed for the pose: the swung bodies hang from the tip."""
+    cart = (p.l_com, p.b_com, 2 * p.r)
     dx, dy, dz = cable_direction(phi, theta, xp)
     tx, ty, tz = tip
     if p.pendulum == "single":

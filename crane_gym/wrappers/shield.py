@@ -184,7 +184,7 @@ import gymnasium as gym
 import numpy as np
 
 from crane_gym.configio import ConfigError
-from crane_gym.dynamics.drive import Drive, boom_point_motion, point_acceleration
+from crane_gym.dynamics.drive import Drive, boom_point_motion, frame_motion, point_acceleration
 from crane_gym.dynamics.model import far_wheel_reserves
 from crane_gym.envs.common import ActionLimits
 from crane_gym.errors import UserError
@@ -192,7 +192,7 @@ from crane_gym.params import CraneParams
 from crane_gym.sim import CraneState
 from crane_gym.stability import StabilityModel
 from crane_gym.stability.cable import double_from_tension, single_from_tension
-from crane_gym.stability.geometry import Vec3, body_masses, configuration
+from crane_gym.stability.geometry import Vec3, body_masses, configuration, hanging
 from crane_gym.stability.swing import double_pendulum_modes
 
 #: Holding-load reserve [N] the filter keeps far from tipping (``L`` in the module
@@ -713,10 +713,11 @@ class SafetyFilter:
         drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold, switches)
         nominal = configuration(p, drive.alpha, drive.beta, xp=np)
         (vc, ac), (vt, at) = boom_point_motion(drive, p, (p.l_bcom, p.l_b), np)
-        cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np)
-        boom = point_acceleration(drive, p.l_c, nominal.positions[1], vc, ac, np)
+        frame = frame_motion(drive, p.l_c, np)
+        cart = point_acceleration(drive, p.l_c, nominal.positions[0], xp=np, frame=frame)
+        boom = point_acceleration(drive, p.l_c, nominal.positions[1], vc, ac, np, frame)
         tip = tuple(
-            np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np)
+            np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np, frame)
         )
         regular, widest_free = self._swing(s, t[2:, :1], (tip[0][2:], tip[1][2:]))
         # the kick rows: the swing at the step's start and at the switch
@@ -727,7 +728,7 @@ class SafetyFilter:
         ]
         phi, theta = swing[0], swing[1]
         segments = (phi[0], theta[0], phi[1], theta[1]) if p.is_double else (phi[0], theta[0])
-        config = configuration(p, drive.alpha, drive.beta, *segments, xp=np)
+        config = hanging(p, nominal.positions[1], nominal.tip, *segments, xp=np)  # the nominal pose, swung
         mass = s.payload_mass
         terms = self.model.axis_terms(config, mass, (cart, boom, *self._cable_accelerations(mass, config, swing, tip)))
         reserves = np.min([num / span for (num, _), span in zip(terms, self.model.spans, strict=True)], axis=0)
