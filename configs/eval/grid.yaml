@@ -3,11 +3,13 @@
 # evaluated on the pendulum it was trained on) and baseline, shield off and on, on the
 # same evaluation seeds, in three regimes (issue 14). Finished blocks are saved in
 # runs/eval_cache/grid/ and reused: `--only-pendulum single` and `--only-pendulum double`
-# can run in two processes, and a last call without it writes everything. The committed
-# result ran 100 episodes first and was then extended to 200, playing only the seeds
-# 200100-200199: `... --extend results/evaluation.json` (block_commits names both runs),
-# with `backups: [brake_half, brake_full]`. With the quarter brake (below) 3 of the 6 blocks
-# are rerun so far: results/evaluation_quarter/README.md says how, and how to finish.
+# can run in two processes, and a last call without it writes everything. The grid with
+# half and full braking (results/evaluation_half_full/) ran 100 episodes first and was then
+# extended to 200, playing only the seeds 200100-200199 (`--extend`; block_commits names
+# both runs). With the quarter brake (below) 4 of the 6 blocks are rerun so far, their
+# unshielded arms reused from it; to finish (the double nominal and ood blocks' shielded
+# arms): ... --out results --extend results/evaluation.json --extend
+# results/evaluation_half_full/evaluation.json (results/evaluation_half_full/README.md).
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
   # the best agents, trained without the shield: fine-tuned with the exploration re-opened
