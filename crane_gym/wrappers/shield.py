@@ -958,8 +958,10 @@ class SafetyFilter:
             return Prediction(*(x.reshape(n, c, k) for x in out))
         stop, ring = self._first_step(s.take(crane), rows, braking, hold)[-1], self._ring(s)
         sel = np.flatnonzero(np.asarray(mask).reshape(-1))
-        sampled = sel if grid is None else np.flatnonzero(np.asarray(grid).reshape(-1))
-        switches = np.unique(np.rint(hold[sampled] / self.dt).astype(int))
+        # the switch times of the grid's plans (None: the predicted plans' own, ``_rollout``'s)
+        switches = None
+        if grid is not None:
+            switches = np.unique(np.rint(hold[np.flatnonzero(np.asarray(grid).reshape(-1))] / self.dt).astype(int))
         out = [np.full(n * c * k, np.inf if f == "swing" else -np.inf) for f in Prediction._fields]
         if sel.size:
             part = self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring, hold[sel], switches)
