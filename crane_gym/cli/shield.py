@@ -28,6 +28,8 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
     at_least(args.workers, "--workers")
     if args.fast_envs is not None:
         at_least(args.fast_envs, "--fast-envs")
+    if args.max_steps is not None:
+        at_least(args.max_steps, "--max-steps")
     mass = tuple(args.payload_mass) if args.payload_mass else None
     threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
     result = shield_eval(
@@ -43,6 +45,8 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         backups=backup_names(args.backups or DEFAULT_BACKUPS, "--backups"),
         progress=not args.json,
         fast_envs=args.fast_envs,
+        stochastic=args.stochastic,
+        max_steps=args.max_steps,
     )
     lines = []
     for arm, r in result.items():
@@ -193,6 +197,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=int,
         metavar="N",
         help="on the fast env (reduced model), N envs at a time: random, aggressive or a full-action model",
+    )
+    p.add_argument(
+        "--stochastic",
+        action="store_true",
+        help="fast env: a model's actions sampled as in training (torch seeded with --seed), not its deterministic ones",
+    )
+    p.add_argument(
+        "--max-steps", type=int, metavar="N", help="fast env: episodes truncated after N control steps (default 720)"
     )
     p.add_argument("--json", action="store_true", help="the summaries and per-episode records as one JSON line")
     p.set_defaults(func=cmd_shield_eval)

@@ -100,15 +100,17 @@ def _load_zip(path: Path) -> Any:
 
 
 class AgentPolicy:
-    """A model's deterministic action, the observation normalized as in training."""
+    """A model's action, the observation normalized as in training: its deterministic
+    action, or with ``deterministic`` False one sampled from its action distribution (as
+    in training; torch's global generator draws it)."""
 
-    def __init__(self, agent: Agent) -> None:
-        self.agent = agent
+    def __init__(self, agent: Agent, deterministic: bool = True) -> None:
+        self.agent, self.deterministic = agent, deterministic
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         if self.agent.stats is not None:
             obs = self.agent.stats.normalize_obs(obs)
-        return self.agent.model.predict(obs, deterministic=True)[0]
+        return self.agent.model.predict(obs, deterministic=self.deterministic)[0]
 
 
 def scripted(name: str, env: Any, seed: int, plan_crane: Any = None) -> Any:
@@ -148,11 +150,16 @@ class _VectorRandom:
         return np.stack([rng.uniform(-1.0, 1.0, 4) for rng in self.rngs])
 
 
-def vector(spec: str, envs: Any) -> Any:
+def vector(spec: str, envs: Any, stochastic_seed: int | None = None) -> Any:
     """A policy for the vector env ``envs`` (the fast env): (N, obs) -> (N, 4). ``random``,
     ``aggressive`` (row by row) or ``model:PATH`` of a full-action model trained on the
-    env's pendulum (a residual agent needs its planner per env: not here)."""
+    env's pendulum (a residual agent needs its planner per env: not here). With
+    ``stochastic_seed`` a model's actions are sampled as in training, torch's generator
+    seeded with it (so the samples depend on the whole batch, in order); None: its
+    deterministic action."""
     check_policy(spec)
+    if stochastic_seed is not None and not spec.startswith(MODEL):
+        raise UserError(f"--stochastic: only a model's actions are sampled, not those of {spec}")
     if spec == "random":
         return _VectorRandom(envs.num_envs)
     if spec == "aggressive":
@@ -176,7 +183,12 @@ def vector(spec: str, envs: Any) -> Any:
             f"--policy: the model takes observations of shape {agent.model.observation_space.shape}, "
             f"the env gives {envs.single_observation_space.shape}"
         )
-    return AgentPolicy(agent)
+    if stochastic_seed is None:
+        return AgentPolicy(agent)
+    import torch
+
+    torch.manual_seed(stochastic_seed)
+    return AgentPolicy(agent, deterministic=False)
 
 
 def make(

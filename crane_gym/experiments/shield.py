@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from crane_gym.configio import ConfigError, as_choice, as_float, as_int, as_mass_range
+from crane_gym.errors import UserError
 from crane_gym.experiments import git_commit
 from crane_gym.experiments.policies import SCRIPTED, check_policy
 from crane_gym.experiments.rollout import (
@@ -95,23 +96,31 @@ def fast_arm(
     progress: bool = True,
     pushes: bool = DEFAULT_PUSHES,
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
+    stochastic_seed: int | None = None,
+    max_steps: int | None = None,
 ) -> list[Episode]:
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
     :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
-    unshielded); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s."""
-    from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
+    unshielded); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s
+    (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
+    episode truncated after that many control steps (None: the env's time limit)."""
+    from crane_gym.envs.fast import DEFAULT_MAX_EPISODE_STEPS, MobileBoomCraneFastVecEnv
     from crane_gym.experiments.policies import vector
     from crane_gym.wrappers.shield import VectorStabilityShield
 
     kwargs = {} if payload_mass is None else {"payload_mass_range": tuple(payload_mass)}
     envs: Any = MobileBoomCraneFastVecEnv(
-        num_envs=min(num_envs, len(seeds)), autoreset=False, pendulum=pendulum, **kwargs
+        num_envs=min(num_envs, len(seeds)),
+        max_episode_steps=DEFAULT_MAX_EPISODE_STEPS if max_steps is None else max_steps,
+        autoreset=False,
+        pendulum=pendulum,
+        **kwargs,
     )
     if threshold_n is not None:
         envs = VectorStabilityShield(envs, threshold_n, recover=recover, pushes=pushes, backups=backups)
     name = "unshielded" if threshold_n is None else "shielded"
-    return play_vector(envs, vector(policy, envs), seeds, f"fast {name} {pendulum} {policy}", progress)
+    return play_vector(envs, vector(policy, envs, stochastic_seed), seeds, f"fast {name} {pendulum} {policy}", progress)
 
 
 def shield_eval(
@@ -127,24 +136,45 @@ def shield_eval(
     fast_envs: int | None = None,
     pushes: bool = DEFAULT_PUSHES,
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
+    stochastic: bool = False,
+    max_steps: int | None = None,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
     ``pushes``, ``backups``: with its recovery, its held pushes, those backups): each arm's summary and records,
     ``shield_time_cost`` (:func:`time_cost`) and ``kept_deliveries``. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
-    process, ``workers`` unused), else in PyBullet."""
+    process, ``workers`` unused), else in PyBullet. Fast env only: ``stochastic``, a
+    model's actions sampled as in training (torch seeded with ``seed`` in each arm: a
+    stress test of the shield under a learner's exploration); ``max_steps``, episodes
+    truncated after that many control steps (recorded in each arm)."""
     check_policy(policy)
+    if fast_envs is None and (stochastic or max_steps is not None):
+        raise UserError(f"{'--stochastic' if stochastic else '--max-steps'}: only on the fast env (--fast-envs)")
     seeds = range(seed, seed + episodes)
     arms = {}
     for name, threshold in (("unshielded", None), ("shielded", threshold_n)):
         if fast_envs is not None:
             arms[name] = fast_arm(
-                pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes, backups
+                pendulum,
+                policy,
+                seeds,
+                payload_mass,
+                threshold,
+                recover,
+                fast_envs,
+                progress,
+                pushes,
+                backups,
+                seed if stochastic else None,
+                max_steps,
             )
             continue
         jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover, pushes, backups) for s in seeds]
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
+    if fast_envs is not None:
+        for name in arms:
+            result[name].update(stochastic=stochastic, max_steps=max_steps)
     result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes, backups=list(backups))
     result["shield_time_cost"] = time_cost(arms["unshielded"], arms["shielded"], threshold_n)
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)

@@ -117,7 +117,8 @@ sustained (half braking followed by half braking, full by full: a half brake fol
 by full braking would tie with full braking at every step, and put braking off), is
 now predicted safest, of those within ``FALLBACK_TIE_N`` of it the one nearest the last
 action, approached from the last action by steps of at most ``BACKUP_JERK`` times the
-step limit (also when the brakes are now predicted unsafe: where all plans are predicted
+step limit (on three wheels ``REPLAY_THREE_WHEEL_JERK`` times: a bigger step there
+lifted a second wheel; also when the brakes are now predicted unsafe: where all plans are predicted
 alike, the gentler step kicks the crane less than full braking of drive, slew and luff
 at once, which lifted a wheel of a crane on three); only when there is no plan
 either (the first step, or after an infeasible one) is the most stable candidate
@@ -250,6 +251,13 @@ LIFTED_N = 1.0
 THREE_WHEEL_MASS_KG = 1.2
 #: The switch to a backup may change the action by this many times the allowed step.
 BACKUP_JERK = 3.0
+#: On three wheels (a measured wheel load below ``LIFTED_N``) a replay approaches its brake
+#: by steps of at most this many times the allowed step, not ``BACKUP_JERK`` times: there a
+#: replay's jump of up to three step limits at once (into the full brake, or from one
+#: brake to another) lifted a second wheel of a crane whose plan was predicted to keep
+#: 18-25 N (double pendulum, fast env, seeds 702280 and 703628; results/shield/README.md,
+#: "a replay on three wheels").
+REPLAY_THREE_WHEEL_JERK = 1.0
 #: Control steps between the rollout's samples after the first step.
 STRIDE = 2
 #: The backups a filter may use: name and the fraction of the acceleration limits each
@@ -1082,7 +1090,8 @@ class SafetyFilter:
         replay = ~any_certified & (plan >= 0)
         # a replay: a backup of the certified plan, braking at the fraction whose brake,
         # sustained, is now predicted safest (within FALLBACK_TIE_N: the smallest step from
-        # the last action), approached from the last action by steps of BACKUP_JERK allowed;
+        # the last action), approached from the last action by steps of BACKUP_JERK allowed
+        # (on three wheels REPLAY_THREE_WHEEL_JERK);
         # a push still holding its action goes on to its switch, unless braking now is
         # predicted safer
         safest = np.stack([reserve[:, first_brake + k, k] for k in range(len(brakes))], axis=1)
@@ -1100,7 +1109,8 @@ class SafetyFilter:
         tied = safest >= safest.max(axis=1, keepdims=True) - FALLBACK_TIE_N
         fraction = np.argmin(np.where(tied, jump, np.inf), axis=1)
         plan = np.where(replay & ~continuing, fraction, np.maximum(plan, 0))
-        ramp = (BACKUP_JERK * allowed)[:, None]
+        jerk = np.where(s.measured_least_wheel < LIFTED_N, REPLAY_THREE_WHEEL_JERK, BACKUP_JERK)
+        ramp = (jerk * allowed)[:, None]
         ramped = hold + np.clip(braking[idx, plan] - hold, -ramp, ramp)
         executed = np.where(replay[:, None], np.where(continuing[:, None], held, ramped), executed)
         used = np.where(any_certified, backup[idx, choice], np.where(replay, plan, -1))

@@ -272,6 +272,34 @@ def test_shield_eval_cli(capsys):
     assert list(fast) == list(result) and [r["seed"] for r in fast["shielded"]["records"]] == [0, 1]
 
 
+def test_shield_eval_samples_a_models_actions_on_the_fast_env(capsys):
+    """``shield-eval --stochastic``: a model's actions sampled as in training (the same
+    seed, the same episodes; not its deterministic ones), ``--max-steps`` truncating each
+    episode, both recorded; either flag where it does not apply is a one-line error."""
+    from crane_gym.cli import main
+
+    argv = ["shield-eval", "--pendulum", "double", "--policy", "model:results/models/ppo_double/seed0"]
+    argv += ["--fast-envs", "2", "--episodes", "2", "--max-steps", "6", "--json"]
+    runs = []
+    for extra in (["--stochastic"], ["--stochastic"], []):
+        assert main([*argv, *extra]) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    assert runs[0] == runs[1]
+    for arm in ("unshielded", "shielded"):
+        assert runs[0][arm]["stochastic"] and not runs[2][arm]["stochastic"] and runs[0][arm]["max_steps"] == 6
+        assert all(r["steps"] <= 6 for r in runs[0][arm]["records"])
+        assert [r["return"] for r in runs[0][arm]["records"]] != [r["return"] for r in runs[2][arm]["records"]]
+    for bad in (
+        ["shield-eval", "--episodes", "1", "--stochastic"],  # PyBullet
+        ["shield-eval", "--episodes", "1", "--max-steps", "5"],
+        ["shield-eval", "--policy", "random", "--fast-envs", "1", "--episodes", "1", "--stochastic"],
+        [*argv, "--max-steps", "0"],
+    ):
+        assert main(bad) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and ("--stochastic" in err[0] or "--max-steps" in err[0]), err
+
+
 def test_shield_eval_all_sets_a_run_beside_another_seed_by_seed(tmp_path, monkeypatch):
     """``against``: each cell's episodes beside the same cell's in other runs (here a run
     and a copy of it with one outcome changed, listed first: it wins), per arm the
@@ -801,6 +829,54 @@ def test_a_replay_approaches_its_brake_by_steps_within_the_limit(monkeypatch):
     np.testing.assert_allclose(executed, hold + np.clip(brake - hold, -ramp, ramp))
 
 
+#: What the PPO agent results/models/ppo_shield_double_quarter/seed0 proposed (sampled,
+#: torch seed 3) in the first 11 steps of the double fast env's seed 702280, rounded: a
+#: start on three wheels (1.04 kg), driving and luffing until nothing certifies at step 9.
+THREE_WHEEL_PROPOSALS = [
+    [1.0, -0.96, 0.3, 0.13],
+    [1.0, -1.0, 0.21, 0.04],
+    [0.94, -0.76, 0.08, -0.17],
+    [0.74, -0.73, -0.01, -0.38],
+    [0.68, -0.61, -0.03, -0.4],
+    [0.52, -0.71, -0.01, -0.36],
+    [0.53, -0.57, -0.14, -0.28],
+    [0.54, -0.63, 0.01, -0.22],
+    [0.72, -0.6, 0.16, 0.06],
+    [0.83, -0.58, -0.07, 0.11],
+    [1.0, -0.88, 0.49, 0.42],
+]
+
+
+@pytest.mark.parametrize("jerk", [None, "backup"])
+def test_a_replay_on_three_wheels_keeps_the_crane_on_them(monkeypatch, jerk):
+    """REPLAY_THREE_WHEEL_JERK: on three wheels a replay approaches its brake by one step
+    limit per step. The fast env's double-pendulum seed 702280 under the proposals above
+    (then the zero action): the replays from step 9 keep the crane on three wheels; with
+    the replay's ramp of BACKUP_JERK step limits, as elsewhere, it bucks at step 10 (the
+    jump from full braking to half braking lifts a second wheel)."""
+    from crane_gym.wrappers import VectorStabilityShield
+    from crane_gym.wrappers import shield as module
+
+    if jerk == "backup":
+        monkeypatch.setattr(module, "REPLAY_THREE_WHEEL_JERK", module.BACKUP_JERK)
+    envs = VectorStabilityShield(
+        gymnasium.make_vec(
+            "MobileBoomCraneFastDoublePendulum-v0", num_envs=1, vectorization_mode="vector_entry_point", autoreset=False
+        )
+    )
+    envs.reset(seed=702280)
+    assert envs.state().measured_least_wheel[0] < module.LIFTED_N  # it starts on three wheels
+    ends, replays = [], 0
+    for action in THREE_WHEEL_PROPOSALS + [[0.0] * 4] * 20:
+        _, _, terminated, _, info = envs.step(np.array([action]))
+        replays += bool(info["shield"]["replay"][0])
+        if terminated[0]:
+            ends.append(info["termination_reason"][0])
+            break
+    assert replays >= 1
+    assert ends == ([] if jerk is None else ["bucking"])
+
+
 def test_linear_pendulum_holds_to_swing_tested_single(monkeypatch):
     """SWING_TESTED (single): a crane braked to rest with its payload swinging 0.3-0.6 rad
     (the energy's amplitude): the linear prediction of standing still is within 2 N of
@@ -911,8 +987,9 @@ def test_the_report_names_the_checks_the_proposal_failed(pendulum):
         return executed, report
 
     f.filter_batch = checked
-    env.action_space.seed(4)
-    episode = play(env, lambda _: env.action_space.sample(), seed=4, max_steps=150)
+    seed = {"single": 6, "double": 4}[pendulum]  # random episodes refused by both checks
+    env.action_space.seed(seed)
+    episode = play(env, lambda _: env.action_space.sample(), seed=seed, max_steps=150)
     assert episode.refusals == counted and {"step", "level"} <= seen, seen
 
 
