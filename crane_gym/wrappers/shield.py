@@ -254,9 +254,8 @@ BACKUP_JERK = 3.0
 #: On three wheels (a measured wheel load below ``LIFTED_N``) a replay approaches its brake
 #: by steps of at most this many times the allowed step, not ``BACKUP_JERK`` times: there a
 #: replay's jump of up to three step limits at once (into the full brake, or from one
-#: brake to another) lifted a second wheel of a crane whose plan was predicted to keep
-#: 18-25 N (double pendulum, fast env, seeds 702280 and 703628; results/shield/README.md,
-#: "a replay on three wheels").
+#: brake to another) lifted a second wheel of a crane predicted to stay clear of the buffer
+#: (results/shield/README.md, "a replay on three wheels").
 REPLAY_THREE_WHEEL_JERK = 1.0
 #: Control steps between the rollout's samples after the first step.
 STRIDE = 2
