@@ -6,8 +6,8 @@
 # can run in two processes, and a last call without it writes everything. The grid with
 # half and full braking (results/evaluation_half_full/) ran 100 episodes first and was then
 # extended to 200, playing only the seeds 200100-200199 (`--extend`; block_commits names
-# both runs). With the quarter brake (below) 5 of the 6 blocks are rerun so far, their
-# unshielded arms reused from it; to finish (the double ood block's shielded arms): ... --out results --extend results/evaluation.json --extend
+# both runs). With the quarter brake (below) all 6 blocks are rerun (before 179cfa0), their
+# unshielded arms reused from it: ... --out results --extend results/evaluation.json --extend
 # results/evaluation_half_full/evaluation.json (results/evaluation_half_full/README.md).
 agents:
   PPO full action: [results/models/ppo/seed0, results/models/ppo_double/seed0]
