@@ -13,3 +13,16 @@ def git_commit() -> str:
         return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def code_tree(commit: str, path: str = "crane_gym") -> str | None:
+    """The git tree of ``path`` at ``commit`` (a result's recorded commit): two commits with
+    the same tree ran the same package code. None where that is not known (a ``+dirty`` or
+    ``unknown`` commit, a commit this clone lacks, no git)."""
+    if not commit or commit == "unknown" or commit.endswith("+dirty"):
+        return None
+    try:
+        out = subprocess.run(["git", "rev-parse", f"{commit}:{path}"], capture_output=True, text=True, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return out.stdout.strip() or None

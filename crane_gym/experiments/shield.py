@@ -629,26 +629,41 @@ def _shield_of(config: dict[str, Any]) -> str:
     return f"{where}, {payload}, buffer {config.get('threshold_n', DEFAULT_THRESHOLD_N):g} N, backups {backups}"
 
 
-def safety_count(results: Sequence[tuple[str, dict[str, Any]]]) -> dict[str, Any]:
+def safety_count(
+    results: Sequence[tuple[str, dict[str, Any]]], code: Callable[[str], str | None] | None = None
+) -> dict[str, Any]:
     """Tip-overs with and without the shield over ``shield_eval.json`` files (``(path,
     data)``, :func:`read_result`), pooled by :func:`_shield_of` (simulator, payloads,
-    buffer, backups) and the commit each cell ran at (``cell_commits``, else the file's).
-    Each cell and seed counts once per pool: an episode that two files both hold (the same
-    cell on overlapping seeds) is ``repeated``, not counted again. Returns ``files`` (per
-    file and cell: seeds, episodes, tip-overs per arm), ``pools`` (per pool: episodes and
-    tip-overs per arm, the cells) and ``tipped`` (each shielded tip-over: file, cell,
-    seed, step)."""
+    buffer, backups) and the commit each cell ran at (``cell_commits``, else the file's);
+    with ``code`` (a commit's code version, say :func:`crane_gym.experiments.code_tree`;
+    None where unknown), commits of the same code version pool together, the pool naming
+    them all. Each cell and seed counts once per pool: an episode that two files both hold
+    (the same cell on overlapping seeds) is ``repeated``, not counted again. Returns
+    ``files`` (per file and cell: seeds, episodes, tip-overs per arm, its pool),
+    ``pools`` (per pool: episodes and tip-overs per arm, the cells, the commits) and
+    ``tipped`` (each shielded tip-over: file, cell, seed, step)."""
     files: list[dict[str, Any]] = []
-    pools: dict[str, dict[str, Any]] = {}
+    pools: dict[tuple[str, str], dict[str, Any]] = {}
     tipped: list[dict[str, Any]] = []
-    seen: set[tuple[str, str, int, int]] = set()
+    seen: set[tuple[tuple[str, str], str, int, int]] = set()
     for path, data in results:
         for name, cell in data["cells"].items():
             ran_at = data.get("cell_commits", {}).get(name, data.get("commit", "unknown"))
-            pool = f"{_shield_of(data['config'])}, at `{ran_at}`"
+            version = None if code is None else code(ran_at)
+            pool = (_shield_of(data["config"]), ran_at if version is None else f"code {version}")
             totals = pools.setdefault(
-                pool, {"episodes": 0, "tipped_shielded": 0, "tipped_unshielded": 0, "repeated": 0, "cells": []}
+                pool,
+                {
+                    "episodes": 0,
+                    "tipped_shielded": 0,
+                    "tipped_unshielded": 0,
+                    "repeated": 0,
+                    "cells": [],
+                    "commits": [],
+                },
             )
+            if ran_at not in totals["commits"]:
+                totals["commits"].append(ran_at)
             row = {
                 "file": path,
                 "cell": name,
@@ -678,7 +693,17 @@ def safety_count(results: Sequence[tuple[str, dict[str, Any]]]) -> dict[str, Any
                 totals[k] += row[k]
             if name not in totals["cells"]:
                 totals["cells"].append(name)
-    return {"files": files, "pools": pools, "tipped": tipped}
+    names = {key: _pool_name(key[0], t["commits"], code is not None) for key, t in pools.items()}
+    for row in files:
+        row["pool"] = names[row["pool"]]
+    return {"files": files, "pools": {names[key]: t for key, t in pools.items()}, "tipped": tipped}
+
+
+def _pool_name(shield: str, commits: Sequence[str], by_code: bool) -> str:
+    """A pool's name: the shield and conditions and the commits its cells ran at."""
+    at = ", ".join(f"`{c}`" for c in commits)
+    same = " (the same crane_gym/ code)" if by_code and len(commits) > 1 else ""
+    return f"{shield}, at {at}{same}"
 
 
 def _records(cell: dict[str, Any], arm: str) -> list[Episode]:

@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import math
+import subprocess
 from typing import Any
 
 import gymnasium
@@ -434,6 +435,48 @@ def test_shield_safety_counts_each_cell_and_seed_once_and_names_each_tip_over(tm
     assert main(["shield-safety", str(tmp_path / "x.json")]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "FILE.json" in err
+
+
+def test_shield_safety_pools_commits_of_the_same_code(tmp_path):
+    """``safety_count`` with a code version: cells run at two commits of the same code pool
+    together (a seed both hold counted once), a commit of other code or of none known pools
+    apart; ``code_tree`` knows no version for a dirty, unknown or foreign commit."""
+    from crane_gym.experiments import code_tree
+    from crane_gym.experiments.rollout import Episode
+    from crane_gym.experiments.shield import safety_count
+
+    def data(commit, seeds, ends):
+        records = {
+            arm: {
+                "records": [Episode(s, end, 60, 2.5, 0.0, 1.0, 2.0).as_dict(4) for s, end in zip(seeds, e, strict=True)]
+            }
+            for arm, e in (("unshielded", ["bucking"] * len(seeds)), ("shielded", ends))
+        }
+        config = {"payload_mass": [1.5, 2.5], "threshold_n": 20.0, "fast_envs": None}
+        return {"commit": commit, "config": config, "cells": {"double/random": records}}
+
+    files = [
+        ("a.json", data("c1", [1, 2], ["delivered", "time_limit"])),
+        ("b.json", data("c2", [2, 3], ["time_limit", "bucking"])),
+        ("c.json", data("c3", [4], ["delivered"])),
+        ("d.json", data("c4", [5], ["delivered"])),
+    ]
+    versions = {"c1": "tree1", "c2": "tree1", "c3": "tree2"}
+    out = safety_count(files, versions.get)
+    pools = list(out["pools"])
+    assert len(pools) == 3 and "at `c1`, `c2` (the same crane_gym/ code)" in pools[0]
+    t = out["pools"][pools[0]]
+    assert (t["episodes"], t["repeated"], t["tipped_shielded"], t["commits"]) == (3, 1, 1, ["c1", "c2"])
+    assert pools[1].endswith("at `c3`") and pools[2].endswith("at `c4`")
+    assert [r["pool"] for r in out["files"]] == [pools[0], pools[0], pools[1], pools[2]]
+    apart = safety_count(files)  # without code versions: one pool per commit
+    assert len(apart["pools"]) == 4 and sum(t["repeated"] for t in apart["pools"].values()) == 0
+    assert code_tree("unknown") is None and code_tree("abc1234+dirty") is None
+    assert code_tree("0" * 40) is None
+    head = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True)
+    if head.returncode == 0:  # a git checkout: HEAD's tree of the package
+        tree = subprocess.run(["git", "rev-parse", "HEAD:crane_gym"], capture_output=True, text=True).stdout.strip()
+        assert code_tree(head.stdout.strip()) == tree
 
 
 def test_configs_are_validated(tmp_path):
