@@ -119,10 +119,10 @@ def cmd_shield_cost(args: argparse.Namespace) -> None:
 
 
 def cmd_shield_safety(args: argparse.Namespace) -> None:
-    from crane_gym.experiments import code_tree
+    from crane_gym.experiments import code_version
     from crane_gym.experiments.shield import read_result, safety_count
 
-    result = safety_count([(path, read_result(path, "FILE.json")) for path in args.files], code_tree)
+    result = safety_count([(path, read_result(path, "FILE.json")) for path in args.files], code_version)
     lines = [
         f"{r['file']} {r['cell']} (seeds {r['seeds']}): shielded {r['tipped_shielded']} of {r['episodes']} tipped, "
         f"unshielded {r['tipped_unshielded']}"
@@ -246,8 +246,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "shield-safety",
         help="tip-overs with and without the shield over shield_eval.json files, pooled by simulator, payloads, "
-        "buffer, backups and the package code they ran (commits with the same crane_gym/ tree together; each "
-        "cell and seed once), and each shielded tip-over",
+        "buffer, backups and the crane and shield code they ran (commits whose code differs at most in comments "
+        "and docstrings together; each cell and seed once), and each shielded tip-over",
     )
     p.add_argument("files", nargs="+", metavar="FILE.json", help="shield_eval.json files (shield-eval-all)")
     p.add_argument("--json", action="store_true")

@@ -635,7 +635,7 @@ def safety_count(
     """Tip-overs with and without the shield over ``shield_eval.json`` files (``(path,
     data)``, :func:`read_result`), pooled by :func:`_shield_of` (simulator, payloads,
     buffer, backups) and the commit each cell ran at (``cell_commits``, else the file's);
-    with ``code`` (a commit's code version, say :func:`crane_gym.experiments.code_tree`;
+    with ``code`` (a commit's code version, say :func:`crane_gym.experiments.code_version`;
     None where unknown), commits of the same code version pool together, the pool naming
     them all. Each cell and seed counts once per pool: an episode that two files both hold
     (the same cell on overlapping seeds) is ``repeated``, not counted again. Returns
@@ -702,7 +702,7 @@ def safety_count(
 def _pool_name(shield: str, commits: Sequence[str], by_code: bool) -> str:
     """A pool's name: the shield and conditions and the commits its cells ran at."""
     at = ", ".join(f"`{c}`" for c in commits)
-    same = " (the same crane_gym/ code)" if by_code and len(commits) > 1 else ""
+    same = " (the same crane and shield code)" if by_code and len(commits) > 1 else ""
     return f"{shield}, at {at}{same}"
 
 

@@ -440,8 +440,9 @@ def test_shield_safety_counts_each_cell_and_seed_once_and_names_each_tip_over(tm
 def test_shield_safety_pools_commits_of_the_same_code(tmp_path):
     """``safety_count`` with a code version: cells run at two commits of the same code pool
     together (a seed both hold counted once), a commit of other code or of none known pools
-    apart; ``code_tree`` knows no version for a dirty, unknown or foreign commit."""
-    from crane_gym.experiments import code_tree
+    apart. ``source_digest`` ignores comments and docstrings, not code; ``code_version``
+    knows no version for a dirty, unknown or foreign commit."""
+    from crane_gym.experiments import code_version, source_digest
     from crane_gym.experiments.rollout import Episode
     from crane_gym.experiments.shield import safety_count
 
@@ -461,22 +462,28 @@ def test_shield_safety_pools_commits_of_the_same_code(tmp_path):
         ("c.json", data("c3", [4], ["delivered"])),
         ("d.json", data("c4", [5], ["delivered"])),
     ]
-    versions = {"c1": "tree1", "c2": "tree1", "c3": "tree2"}
+    versions = {"c1": "v1", "c2": "v1", "c3": "v2"}
     out = safety_count(files, versions.get)
     pools = list(out["pools"])
-    assert len(pools) == 3 and "at `c1`, `c2` (the same crane_gym/ code)" in pools[0]
+    assert len(pools) == 3 and "at `c1`, `c2` (the same crane and shield code)" in pools[0]
     t = out["pools"][pools[0]]
     assert (t["episodes"], t["repeated"], t["tipped_shielded"], t["commits"]) == (3, 1, 1, ["c1", "c2"])
     assert pools[1].endswith("at `c3`") and pools[2].endswith("at `c4`")
     assert [r["pool"] for r in out["files"]] == [pools[0], pools[0], pools[1], pools[2]]
     apart = safety_count(files)  # without code versions: one pool per commit
     assert len(apart["pools"]) == 4 and sum(t["repeated"] for t in apart["pools"].values()) == 0
-    assert code_tree("unknown") is None and code_tree("abc1234+dirty") is None
-    assert code_tree("0" * 40) is None
+
+    code = b'"""Module."""\nX = 1  # one\n\n\ndef f(a):\n    """Doc."""\n    return a + X\n'
+    same = b"X = 1\n#: the function\ndef f(a):\n    return a + X  # plus\n"
+    assert source_digest("m.py", code) == source_digest("m.py", same)
+    assert source_digest("m.py", code) != source_digest("m.py", code.replace(b"a + X", b"a - X"))
+    assert source_digest("m.yaml", b"a: 1\n") != source_digest("m.yaml", b"a: 1  # c\n")  # not Python: its bytes
+    assert code_version("unknown") is None and code_version("abc1234+dirty") is None
+    assert code_version("0" * 40) is None
     head = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True)
-    if head.returncode == 0:  # a git checkout: HEAD's tree of the package
-        tree = subprocess.run(["git", "rev-parse", "HEAD:crane_gym"], capture_output=True, text=True).stdout.strip()
-        assert code_tree(head.stdout.strip()) == tree
+    if head.returncode == 0:  # a git checkout: HEAD has a version, the same under any name of it
+        version = code_version(head.stdout.strip())
+        assert version is not None and code_version("HEAD") == version
 
 
 def test_configs_are_validated(tmp_path):
