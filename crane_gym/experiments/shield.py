@@ -646,10 +646,13 @@ def safety_count(
     pools: dict[tuple[str, str], dict[str, Any]] = {}
     tipped: list[dict[str, Any]] = []
     seen: set[tuple[tuple[str, str], str, int, int]] = set()
+    versions: dict[str, str | None] = {}  # per commit, asked once
     for path, data in results:
         for name, cell in data["cells"].items():
             ran_at = data.get("cell_commits", {}).get(name, data.get("commit", "unknown"))
-            version = None if code is None else code(ran_at)
+            if ran_at not in versions:
+                versions[ran_at] = None if code is None else code(ran_at)
+            version = versions[ran_at]
             pool = (_shield_of(data["config"]), ran_at if version is None else f"code {version}")
             totals = pools.setdefault(
                 pool,
