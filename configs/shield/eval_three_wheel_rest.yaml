@@ -3,8 +3,8 @@
 # seeds 100500..) with the replay's ramp on three wheels of 179cfa0
 # (REPLAY_THREE_WHEEL_JERK), seed by seed against the same cells before it
 # (results/shield/quarter_v4_rest, at f4c5b13's shield): which episodes the fix changes, and
-# issue 13's safety count at today's shield (the double cells ran first, at d7e4f8c; the
-# single ones were added later, reusing them from the cache).
+# issue 13's safety count at today's shield (the double cells ran first, at d7e4f8c, and
+# were reused from the cache when the single ones were added).
 policies: [random, aggressive, bang-coast-bang]
 pendulums: [single, double]
 episodes: 100           # per cell and arm
