@@ -31,6 +31,11 @@ SHIELD_CODE = (
 )
 
 
+def _is_string_statement(node: ast.AST) -> bool:
+    """A bare string literal as a statement: a docstring or an attribute doc (no effect)."""
+    return isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str)
+
+
 class _NoDocstrings(ast.NodeTransformer):
     """Drops string statements (docstrings, attribute docs); comments never reach the AST."""
 
@@ -39,13 +44,7 @@ class _NoDocstrings(ast.NodeTransformer):
         for field in ("body", "orelse", "finalbody"):
             body = getattr(node, field, None)
             if isinstance(body, list) and body and all(isinstance(b, ast.stmt) for b in body):
-                kept = [
-                    b
-                    for b in body
-                    if not (
-                        isinstance(b, ast.Expr) and isinstance(b.value, ast.Constant) and isinstance(b.value.value, str)
-                    )
-                ]
+                kept = [b for b in body if not _is_string_statement(b)]
                 setattr(node, field, kept or ([ast.Pass()] if field == "body" else []))
         return node
 
