@@ -12,7 +12,7 @@ from gymnasium import spaces
 from agents.baselines import BASELINES, PointAndDrive, make_baseline
 from crane_gym import env_id  # importing crane_gym registers the env ids
 from crane_gym.errors import UserError
-from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_PUSHES, DEFAULT_RECOVER
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_PUSHES, DEFAULT_RECOVER, JERK_N_PER_KG
 
 #: The env's action entries, in order (``MobileBoomCraneEnv``'s action table).
 ACTIONS = ("accel", "steer_rate", "slew_accel", "luff_accel")
@@ -87,16 +87,19 @@ def make_env(
     recover: bool = DEFAULT_RECOVER,
     pushes: bool = DEFAULT_PUSHES,
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
+    jerk_n_per_kg: float = JERK_N_PER_KG,
 ) -> gym.Env:
     """The crane env for ``pendulum`` (``env_kwargs`` passed to it), shielded at
-    ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``: the shield's recovery,
-    its held pushes, its backups), with the residual wrapper on ``residual`` (a baseline name, or None for
+    ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: the
+    shield's recovery, its held pushes, its backups, its step limit's constant), with the residual wrapper on ``residual`` (a baseline name, or None for
     plain PPO, correcting ``residual_actions`` in ``residual_phase``)."""
     from crane_gym.wrappers import StabilityShield
 
     env = gym.make(env_id(pendulum), **(env_kwargs or {}))
     if shield_n is not None:
-        env = StabilityShield(env, shield_n, recover=recover, pushes=pushes, backups=backups)
+        env = StabilityShield(
+            env, shield_n, recover=recover, pushes=pushes, backups=backups, jerk_n_per_kg=jerk_n_per_kg
+        )
     if residual is not None:
         if residual not in BASELINES:
             raise UserError(f"residual: expected one of {', '.join(BASELINES)} or none, got {residual!r}")

@@ -21,7 +21,9 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         DEFAULT_PUSHES,
         DEFAULT_RECOVER,
         DEFAULT_THRESHOLD_N,
+        JERK_N_PER_KG,
         backup_names,
+        check_jerk,
     )
 
     at_least(args.episodes, "--episodes")
@@ -47,6 +49,9 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         fast_envs=args.fast_envs,
         stochastic=args.stochastic,
         max_steps=args.max_steps,
+        jerk_n_per_kg=check_jerk(
+            JERK_N_PER_KG if args.jerk_n_per_kg is None else args.jerk_n_per_kg, "--jerk-n-per-kg"
+        ),
     )
     lines = []
     for arm, r in result.items():
@@ -190,6 +195,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="NAME",
         help="the shield's backups, gentlest certifying first (names of crane_gym.wrappers.shield.BACKUPS; "
         "default: the shield's, DEFAULT_BACKUPS)",
+    )
+    p.add_argument(
+        "--jerk-n-per-kg",
+        type=float,
+        metavar="N_PER_KG",
+        help="the shield's step limit's constant: the action may change by R_rest / (N_PER_KG (m + JERK_MASS_KG)) per "
+        "step (default: the shield's, JERK_N_PER_KG)",
     )
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")

@@ -24,7 +24,7 @@ import numpy as np
 
 from agents.baselines import BASELINES
 from crane_gym.errors import UserError
-from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_PUSHES, DEFAULT_RECOVER
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_PUSHES, DEFAULT_RECOVER, JERK_N_PER_KG
 
 SCRIPTED = ("random", "aggressive")
 #: Every named policy (a model is ``model:PATH``).
@@ -201,28 +201,26 @@ def make(
     recover: bool = DEFAULT_RECOVER,
     pushes: bool = DEFAULT_PUSHES,
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
+    jerk_n_per_kg: float = JERK_N_PER_KG,
 ) -> tuple[Any, Any]:
     """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
     ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at
-    ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``: with the shield's
-    recovery, its held pushes, those backups), and for a run directory the residual wrapper it was trained with.
+    ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: with
+    the shield's recovery, its held pushes, those backups, that step limit's constant), and for a run directory the residual wrapper it was trained with.
     The planners plan for
     ``plan_crane`` (None: the env's crane, ``env_kwargs["crane"]``)."""
     from agents.envs import make_env
 
     check_policy(spec)
     kwargs = dict(env_kwargs or {})
+    shield = {"recover": recover, "pushes": pushes, "backups": backups, "jerk_n_per_kg": jerk_n_per_kg}
     if not spec.startswith(MODEL):
-        env = make_env(
-            pendulum or "single", shield_n, None, 1.0, kwargs, recover=recover, pushes=pushes, backups=backups
-        )
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs, **shield)
         return env, scripted(spec, env, seed, plan_crane)
     agent = load_agent(spec.removeprefix(MODEL))
     cfg = agent.config
     if cfg is None:
-        env = make_env(
-            pendulum or "single", shield_n, None, 1.0, kwargs, recover=recover, pushes=pushes, backups=backups
-        )
+        env = make_env(pendulum or "single", shield_n, None, 1.0, kwargs, **shield)
     else:
         if pendulum is not None and pendulum != cfg.pendulum:
             raise UserError(f"pendulum: the model was trained on the {cfg.pendulum} pendulum, not {pendulum}")
@@ -234,9 +232,7 @@ def make(
             kwargs,
             cfg.residual_actions,
             cfg.residual_phase,
-            recover,
-            pushes,
-            backups,
+            **shield,
         )
     if agent.model.observation_space.shape != env.observation_space.shape:
         env.close()

@@ -40,7 +40,9 @@ from crane_gym.wrappers.shield import (
     DEFAULT_PUSHES,
     DEFAULT_RECOVER,
     DEFAULT_THRESHOLD_N,
+    JERK_N_PER_KG,
     backup_names,
+    check_jerk,
 )
 
 
@@ -53,6 +55,7 @@ class Job(NamedTuple):
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery (``SafetyFilter``)
     pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``)
+    jerk_n_per_kg: float = JERK_N_PER_KG  #: the shield's step limit's constant (``SafetyFilter``)
 
 
 def run_episode(job: Job) -> Episode:
@@ -69,6 +72,7 @@ def run_episode(job: Job) -> Episode:
         recover=job.recover,
         pushes=job.pushes,
         backups=job.backups,
+        jerk_n_per_kg=job.jerk_n_per_kg,
     )
     try:
         return play(env, policy, job.seed)
@@ -98,11 +102,12 @@ def fast_arm(
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
     stochastic_seed: int | None = None,
     max_steps: int | None = None,
+    jerk_n_per_kg: float = JERK_N_PER_KG,
 ) -> list[Episode]:
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
     :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
-    unshielded); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s
+    unshielded; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: its settings); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s
     (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
     episode truncated after that many control steps (None: the env's time limit)."""
     from crane_gym.envs.fast import DEFAULT_MAX_EPISODE_STEPS, MobileBoomCraneFastVecEnv
@@ -118,7 +123,9 @@ def fast_arm(
         **kwargs,
     )
     if threshold_n is not None:
-        envs = VectorStabilityShield(envs, threshold_n, recover=recover, pushes=pushes, backups=backups)
+        envs = VectorStabilityShield(
+            envs, threshold_n, recover=recover, pushes=pushes, backups=backups, jerk_n_per_kg=jerk_n_per_kg
+        )
     name = "unshielded" if threshold_n is None else "shielded"
     return play_vector(envs, vector(policy, envs, stochastic_seed), seeds, f"fast {name} {pendulum} {policy}", progress)
 
@@ -138,9 +145,11 @@ def shield_eval(
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
     stochastic: bool = False,
     max_steps: int | None = None,
+    jerk_n_per_kg: float = JERK_N_PER_KG,
 ) -> dict[str, Any]:
     """The same ``episodes`` seeds (from ``seed``) without and with the shield (``recover``,
-    ``pushes``, ``backups``: with its recovery, its held pushes, those backups): each arm's summary and records,
+    ``pushes``, ``backups``, ``jerk_n_per_kg``: with its recovery, its held pushes, those
+    backups, that step limit's constant): each arm's summary and records,
     ``shield_time_cost`` (:func:`time_cost`) and ``kept_deliveries``. With
     ``fast_envs``, on the fast env, that many at a time (:func:`fast_arm`; in this
     process, ``workers`` unused), else in PyBullet. Fast env only: ``stochastic``, a
@@ -167,15 +176,20 @@ def shield_eval(
                 backups,
                 seed if stochastic else None,
                 max_steps,
+                jerk_n_per_kg,
             )
             continue
-        jobs = [Job(pendulum, policy, payload_mass, threshold, s, recover, pushes, backups) for s in seeds]
+        jobs = [
+            Job(pendulum, policy, payload_mass, threshold, s, recover, pushes, backups, jerk_n_per_kg) for s in seeds
+        ]
         arms[name] = run_parallel(run_episode, jobs, workers, f"{name} {pendulum} {policy}", progress)
     result: dict[str, Any] = {name: arm(eps) for name, eps in arms.items()}
     if fast_envs is not None:
         for name in arms:
             result[name].update(stochastic=stochastic, max_steps=max_steps)
     result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes, backups=list(backups))
+    if jerk_n_per_kg != JERK_N_PER_KG:
+        result["shielded"]["jerk_n_per_kg"] = jerk_n_per_kg
     result["shield_time_cost"] = time_cost(arms["unshielded"], arms["shielded"], threshold_n)
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)
     return result
@@ -308,12 +322,15 @@ def _names(value: Any, field: str, choices: Sequence[str] | None) -> tuple[str, 
 
 
 def _shield_settings(cfg: Any) -> None:
-    """A config's ``recover``, ``pushes`` (booleans) and ``backups`` (``backup_names``)
-    checked, a bad one a ``ConfigError`` naming it; ``backups`` set gentlest first."""
+    """A config's ``recover``, ``pushes`` (booleans), ``backups`` (``backup_names``) and,
+    where it has one, ``jerk_n_per_kg`` (``check_jerk``) checked, a bad one a
+    ``ConfigError`` naming it; ``backups`` set gentlest first."""
     for name in ("recover", "pushes"):
         if not isinstance(getattr(cfg, name), bool):
             raise ConfigError(name, f"expected true or false, got {getattr(cfg, name)!r}")
     object.__setattr__(cfg, "backups", backup_names(cfg.backups))
+    if hasattr(cfg, "jerk_n_per_kg"):
+        object.__setattr__(cfg, "jerk_n_per_kg", check_jerk(cfg.jerk_n_per_kg))
 
 
 @dataclass(frozen=True)
@@ -331,6 +348,9 @@ class EvalConfig:
     recover: bool = DEFAULT_RECOVER  #: the shield's recovery below the buffer (``SafetyFilter``)
     pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
+    #: the shield's step limit's constant [N/kg] (``SafetyFilter``; a cell's key and the
+    #: tables leave it out where it is the default, ``JERK_N_PER_KG``)
+    jerk_n_per_kg: float = JERK_N_PER_KG
     #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
     fast_envs: int | None = None
     #: None, or other runs' ``shield_eval.json`` (a path or a list: the same cells on the
@@ -471,6 +491,8 @@ def _cell_key(config: dict[str, Any], name: str) -> dict[str, Any]:
     key = {k: v for k, v in config.items() if k not in drop}
     if unnamed_backups(key):
         key.pop("backups", None)  # the key of a cell saved before there was a choice
+    if key.get("jerk_n_per_kg", JERK_N_PER_KG) == JERK_N_PER_KG:
+        key.pop("jerk_n_per_kg", None)  # likewise: the step limit's constant before it was a setting
     return {**key, "cell": name}
 
 
@@ -517,6 +539,7 @@ def evaluate_all(
             cfg.fast_envs,
             cfg.pushes,
             cfg.backups,
+            jerk_n_per_kg=cfg.jerk_n_per_kg,
         )
         commits[name] = commit
         if saved is not None:
@@ -536,6 +559,7 @@ def evaluate_all(
     recovery = (", with" if cfg.recover else ", without") + " recovery" + ("" if cfg.pushes else ", without pushes")
     if cfg.backups != UNNAMED_BACKUPS:
         recovery += ", backups " + ", ".join(cfg.backups)
+    recovery += _jerk_text(asdict(cfg))
     where = "PyBullet" if cfg.fast_envs is None else f"the fast env (reduced model), {cfg.fast_envs} envs at a time"
     rows = [
         f"Generated by `{command}` at `{commit}`: {where}, payload {cfg.payload_mass[0]:g}-{cfg.payload_mass[1]:g} kg, "
@@ -621,12 +645,20 @@ def read_cells(path: str | Path, field: str) -> dict[str, Any]:
 
 def _shield_of(config: dict[str, Any]) -> str:
     """The shield and conditions of a ``shield_eval.json``'s config in words: the
-    simulator, the payloads, the buffer and the backups (the settings a safety count pools by)."""
+    simulator, the payloads, the buffer, the backups and a step limit's constant other than
+    the default (the settings a safety count pools by)."""
     where = "PyBullet" if config.get("fast_envs") is None else "the fast env"
     mass = config.get("payload_mass")
     payload = f"payload {mass[0]:g}-{mass[1]:g} kg" if mass else "the env's default payloads"
     backups = ", ".join(config.get("backups", UNNAMED_BACKUPS))
-    return f"{where}, {payload}, buffer {config.get('threshold_n', DEFAULT_THRESHOLD_N):g} N, backups {backups}"
+    buffer = config.get("threshold_n", DEFAULT_THRESHOLD_N)
+    return f"{where}, {payload}, buffer {buffer:g} N, backups {backups}{_jerk_text(config)}"
+
+
+def _jerk_text(config: dict[str, Any]) -> str:
+    """A config's step limit's constant in words, where it is not the default (``JERK_N_PER_KG``)."""
+    jerk = config.get("jerk_n_per_kg", JERK_N_PER_KG)
+    return "" if jerk == JERK_N_PER_KG else f", step limit {jerk:g} N/kg"
 
 
 def safety_count(
@@ -634,7 +666,7 @@ def safety_count(
 ) -> dict[str, Any]:
     """Tip-overs with and without the shield over ``shield_eval.json`` files (``(path,
     data)``, :func:`read_result`), pooled by :func:`_shield_of` (simulator, payloads,
-    buffer, backups) and the commit each cell ran at (``cell_commits``, else the file's);
+    buffer, backups, step limit) and the commit each cell ran at (``cell_commits``, else the file's);
     with ``code`` (a commit's code version, say :func:`crane_gym.experiments.code_version`;
     None where unknown), commits of the same code version pool together, the pool naming
     them all. Each cell and seed counts once per pool: an episode that two files both hold

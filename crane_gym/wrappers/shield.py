@@ -34,7 +34,8 @@ What the prediction leaves out, and how the filter covers it:
 * **Ringing on the tyre springs.** A step change of the action rings the crane on its
   springs, and changes at every step (a random policy's) pump that ringing far beyond
   one kick, worst on three wheels. So the action may change by at most
-  R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) per step (normalized, largest
+  R_rest / (``jerk_n_per_kg`` (m + ``JERK_MASS_KG``)) per step (``jerk_n_per_kg`` a
+  setting, by default ``JERK_N_PER_KG``; normalized, largest
   component; at least 0.1), on three wheels (a measured wheel load below ``LIFTED_N``)
   with m + ``JERK_MASS_KG`` taken as at least ``THREE_WHEEL_MASS_KG`` (there the crane
   rocks on its springs whatever the payload: a light payload's full step lifted a second
@@ -240,7 +241,7 @@ EXCURSION_MEMORY_S = 1.0
 #: R / (JERK_N_PER_KG (m + JERK_MASS_KG)) per step (the largest component of
 #: |a - a_last|, normalized; at least 0.1): a step change rings the crane on its tyre
 #: springs, and changes at every step pump that ringing far beyond one kick, the more the
-#: heavier the load (module docstring).
+#: heavier the load (module docstring). The default of the filter's ``jerk_n_per_kg``.
 JERK_N_PER_KG = 45.0
 JERK_MASS_KG = 0.3
 #: On three wheels (a measured wheel load below ``LIFTED_N``) the crane rocks on its
@@ -323,6 +324,14 @@ def backup_names(backups: Any, field: str = "backups") -> tuple[str, ...]:
     if len(set(backups)) != len(backups):
         raise ConfigError(field, f"a backup is listed twice: {list(backups)!r}")
     return tuple(sorted(backups, key=BACKUPS.__getitem__))
+
+
+def check_jerk(value: Any, field: str = "jerk_n_per_kg") -> float:
+    """The step limit's constant [N/kg] (``JERK_N_PER_KG``) checked: a number in (0, 1e4);
+    a bad one a ``ConfigError`` naming ``field``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 < value < 1e4:
+        raise ConfigError(field, f"expected newtons per kilogram in (0, 1e4), got {value!r}")
+    return float(value)
 
 
 def _rates(s: Any) -> np.ndarray:
@@ -469,6 +478,7 @@ class SafetyFilter:
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
         backups: Sequence[str] = DEFAULT_BACKUPS,
+        jerk_n_per_kg: float = JERK_N_PER_KG,
     ) -> None:
         for name, flag in (("recover", recover), ("pushes", pushes)):
             if not isinstance(flag, bool):
@@ -482,6 +492,8 @@ class SafetyFilter:
         self.params, self.limits, self.dt = params, limits, dt
         self.threshold_n, self.recovery_fraction = float(threshold_n), float(recovery_fraction)
         self.recover, self.pushes = recover, pushes
+        #: the step limit's constant [N/kg] (``step_limit``; default ``JERK_N_PER_KG``)
+        self.jerk_n_per_kg = check_jerk(jerk_n_per_kg)
         #: the backups used, gentlest first (the report's ``backup`` names the first that certifies)
         self.backups = backup_names(backups)
         self.fractions = np.array([BACKUPS[b] for b in self.backups])
@@ -809,13 +821,13 @@ class SafetyFilter:
 
     def step_limit(self, s: ShieldState, at_rest: np.ndarray | None = None) -> np.ndarray:
         """(N,) the largest step change of the action (|a - a_last|, normalized, largest
-        component) a plan may make: R_rest / (``JERK_N_PER_KG`` (m + ``JERK_MASS_KG``)) in
+        component) a plan may make: R_rest / (``jerk_n_per_kg`` (m + ``JERK_MASS_KG``)) in
         [0.1, 2], on three wheels m + ``JERK_MASS_KG`` at least ``THREE_WHEEL_MASS_KG``
         (module docstring); ``at_rest``: R_rest, when already computed."""
         at_rest = self.reserve_at_rest(s) if at_rest is None else at_rest
         inertia = s.payload_mass + JERK_MASS_KG
         inertia = np.where(s.measured_least_wheel < LIFTED_N, np.maximum(inertia, THREE_WHEEL_MASS_KG), inertia)
-        return np.clip(at_rest / (JERK_N_PER_KG * inertia), _JERKS[0], 2.0)
+        return np.clip(at_rest / (self.jerk_n_per_kg * inertia), _JERKS[0], 2.0)
 
     def filter(self, s: CraneState, mass: float, action: Any) -> tuple[np.ndarray, ShieldReport]:
         """The action to execute and a report; a certified action passes unchanged."""
@@ -1257,6 +1269,7 @@ class StabilityShield(gym.Wrapper):
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
         backups: Sequence[str] = DEFAULT_BACKUPS,
+        jerk_n_per_kg: float = JERK_N_PER_KG,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
@@ -1264,7 +1277,7 @@ class StabilityShield(gym.Wrapper):
             raise TypeError(f"StabilityShield needs a crane env (crane_state, payload_mass), got {type(base).__name__}")
         self.base: ShieldableEnv = base
         self.shield = SafetyFilter(
-            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups
+            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups, jerk_n_per_kg
         )
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
@@ -1309,6 +1322,7 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
         recover: bool = DEFAULT_RECOVER,
         pushes: bool = DEFAULT_PUSHES,
         backups: Sequence[str] = DEFAULT_BACKUPS,
+        jerk_n_per_kg: float = JERK_N_PER_KG,
     ) -> None:
         super().__init__(env)
         base = env.unwrapped
@@ -1316,7 +1330,7 @@ class VectorStabilityShield(gym.vector.VectorWrapper):
             raise TypeError(f"VectorStabilityShield needs the fast crane vector env, got {type(base).__name__}")
         self.base = base
         self.shield = SafetyFilter(
-            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups
+            base.params, base.limits, base.dt, threshold_n, recovery_fraction, recover, pushes, backups, jerk_n_per_kg
         )
         self.shield.reset_size(self.num_envs)
         self._ended = np.zeros(self.num_envs, dtype=bool)
