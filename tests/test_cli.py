@@ -62,6 +62,7 @@ def test_max_payload_json(capsys):
         (["max-payload", "--alpha", "0", "--beta", "0", "--motion", "slew", "--rate", "5"], "rate"),
         (["chart", "--case", "warp:speed=1", "--out", "x.png"], "motion"),
         (["chart", "--case", "circular:speed", "--out", "x.png"], "--case"),
+        (["shield-eval", "--jerk-n-per-kg", "0", "--episodes", "1"], "--jerk-n-per-kg"),
     ],
 )
 def test_bad_arguments_exit_2_with_one_line(capsys, argv, needle):

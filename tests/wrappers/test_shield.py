@@ -870,7 +870,7 @@ def test_a_replay_approaches_its_brake_by_steps_within_the_limit(monkeypatch):
     from crane_gym.wrappers import shield as module
 
     shield, state, mass = _replaying(monkeypatch, steps=5, drive=1.0)
-    monkeypatch.setattr(module, "JERK_N_PER_KG", 1e6)  # the step limit at its floor, 0.1
+    shield.jerk_n_per_kg = 5e3  # the step limit at its floor, 0.1
     s = ShieldState.from_crane_state(state, mass, False)
     hold = np.clip(s.accel.T[0] / shield.scale, -1.0, 1.0)
     ramp = module.BACKUP_JERK * shield.step_limit(s)[0]
@@ -1218,6 +1218,42 @@ def test_a_push_predicted_less_safe_than_braking_now_is_not_replayed(monkeypatch
     assert not np.array_equal(executed, pushed)
 
 
+def test_the_step_limit_is_inverse_in_its_constant():
+    """``jerk_n_per_kg`` sets the step limit R_rest / (jerk (m + JERK_MASS_KG)): at 30
+    N/kg it is 45/30 times that at the default where neither is clipped to [0.1, 2], and
+    an action step between the two limits passes under the looser one only."""
+    from crane_gym.wrappers import SafetyFilter
+    from crane_gym.wrappers.shield import JERK_N_PER_KG
+
+    env = gymnasium.make("MobileBoomCrane-v0")
+    env.reset(seed=0, options={"payload_mass": 2.0, "alpha": 0.9, "beta": math.pi / 2, "heading": 0.0})
+    base = env.unwrapped
+    s = ShieldState.from_crane_state(base.crane_state(), base.payload_mass, False)
+    default = SafetyFilter(base.params, base.limits, base.dt)
+    looser = SafetyFilter(base.params, base.limits, base.dt, jerk_n_per_kg=30.0)
+    assert default.jerk_n_per_kg == JERK_N_PER_KG
+    tight, loose = default.step_limit(s)[0], looser.step_limit(s)[0]
+    assert 0.1 < tight < loose < 2.0
+    assert loose / tight == pytest.approx(JERK_N_PER_KG / 30.0)
+    slew = np.array([0.0, 0.0, (tight + loose) / 2, 0.0])  # from rest (the last action: zero)
+    assert default.filter_batch(s, slew[None])[1]["refused"][0] == "step"
+    assert not looser.filter_batch(s, slew[None])[1]["intervened"][0]
+    env.close()
+
+
+@pytest.mark.parametrize("jerk", [0.0, -30.0, float("nan"), 1e5, True, "30"])
+def test_bad_step_limit_constants_are_rejected(jerk):
+    from crane_gym.configio import ConfigError
+    from crane_gym.experiments.shield import EvalConfig
+
+    with pytest.raises(ConfigError) as err:
+        StabilityShield(gymnasium.make("MobileBoomCrane-v0"), jerk_n_per_kg=jerk)
+    assert err.value.field == "jerk_n_per_kg"
+    with pytest.raises(ConfigError) as err:
+        EvalConfig(jerk_n_per_kg=jerk)
+    assert err.value.field == "jerk_n_per_kg"
+
+
 @pytest.mark.parametrize(
     "backups", [["brake_eighth"], [], "brake_half", ["brake_half", "brake_half"], [["brake_half"]]]
 )
@@ -1232,7 +1268,7 @@ def test_bad_backups_are_rejected(backups):
     assert err.value.field == "backups"
 
 
-def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch):
+def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot():
     """Driving on at a small acceleration with the step limit at its floor (0.1): the
     switch to half braking jumps the action by more than BACKUP_JERK times the limit, so
     half and full braking refuse it (``backup_step``); braking at a quarter of the limits
@@ -1241,7 +1277,6 @@ def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch)
     from crane_gym.wrappers import SafetyFilter
     from crane_gym.wrappers import shield as module
 
-    monkeypatch.setattr(module, "JERK_N_PER_KG", 1e6)  # the step limit at its floor, 0.1
     env = gymnasium.make("MobileBoomCrane-v0")
     env.reset(seed=0, options=SIDE["single"])
     drive = np.array([0.05, 0.0, 0.0, 0.0])
@@ -1252,7 +1287,8 @@ def test_a_quarter_brake_certifies_a_drive_that_half_braking_cannot(monkeypatch)
     reports = {}
     cases = (("half", ["brake_half", "brake_full"]), ("quarter", ["brake_full", "brake_quarter"]))
     for name, backups in (*cases, ("default", module.DEFAULT_BACKUPS)):
-        shield = SafetyFilter(base.params, base.limits, base.dt, backups=backups)
+        # the step limit at its floor, 0.1
+        shield = SafetyFilter(base.params, base.limits, base.dt, backups=backups, jerk_n_per_kg=5e3)
         assert shield.backups[0] == ("brake_half" if name == "half" else "brake_quarter")
         half = shield.braking_action(s, np.full(1, BACKUPS["brake_half"]))[0]
         assert np.abs(half - drive).max() > module.BACKUP_JERK * shield.step_limit(s)[0]  # the half brake's jump
