@@ -17,7 +17,9 @@ from crane_gym.wrappers.shield import (
     DEFAULT_PUSHES,
     DEFAULT_RECOVER,
     DEFAULT_THRESHOLD_N,
+    JERK_N_PER_KG,
     backup_names,
+    check_jerk,
 )
 
 RESIDUALS = ("none", *BASELINES)
@@ -86,6 +88,8 @@ class TrainConfig:
     shield_pushes: bool = DEFAULT_PUSHES
     #: the shield's backups (``SafetyFilter``'s ``backups``, ``BACKUPS``; with ``shield``)
     shield_backups: tuple[str, ...] = DEFAULT_BACKUPS
+    #: the shield's step limit's constant [N/kg] (``SafetyFilter``'s ``jerk_n_per_kg``; with ``shield``)
+    shield_jerk_n_per_kg: float = JERK_N_PER_KG
     residual: str = "zv"  #: baseline the agent corrects (residual learning), or "none"
     residual_scale: float = 0.5  #: executed = clip(baseline + scale * agent)
     residual_actions: tuple[str, ...] = ACTIONS  #: the action entries the agent corrects
@@ -120,6 +124,7 @@ class TrainConfig:
             raise ConfigError("store_executed", "stores the shield's executed action: needs shield: true")
         object.__setattr__(self, "shield_threshold_n", _positive(self.shield_threshold_n, "shield_threshold_n", 1e3))
         object.__setattr__(self, "shield_backups", backup_names(self.shield_backups, "shield_backups"))
+        object.__setattr__(self, "shield_jerk_n_per_kg", check_jerk(self.shield_jerk_n_per_kg, "shield_jerk_n_per_kg"))
         as_choice(self.residual, "residual", RESIDUALS)
         object.__setattr__(self, "residual_scale", _positive(self.residual_scale, "residual_scale", 2.0))
         acts = self.residual_actions

@@ -58,10 +58,10 @@ from crane_gym.experiments.rollout import (
     run_parallel,
     summarize,
 )
-from crane_gym.experiments.shield import kept_deliveries, time_cost, unnamed_backups
+from crane_gym.experiments.shield import jerk_text, kept_deliveries, time_cost, unnamed_backups
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
-from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_THRESHOLD_N, backup_names
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_THRESHOLD_N, JERK_N_PER_KG, backup_names, check_jerk
 
 #: The named policies a grid's ``baselines`` or ``--policy`` may give.
 POLICIES = NAMES
@@ -79,6 +79,7 @@ class EpisodeJob(NamedTuple):
     model: int = 0  #: which of the policy's models (the record's ``model``)
     crane: str | None = None  #: the simulated crane's YAML (None: the lab crane); planners plan for the lab crane
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``)
+    jerk_n_per_kg: float = JERK_N_PER_KG  #: the shield's step limit's constant (``SafetyFilter``)
 
 
 def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
@@ -97,7 +98,16 @@ def build(job: EpisodeJob, render: bool = False) -> tuple[Any, Any]:
     if render:
         kwargs.update(render_mode="rgb_array", width=320, height=240)
     plan = CraneParams() if job.crane is not None else None
-    return make(job.policy, job.pendulum, job.shield_n, kwargs, job.seed, plan, backups=job.backups)
+    return make(
+        job.policy,
+        job.pendulum,
+        job.shield_n,
+        kwargs,
+        job.seed,
+        plan,
+        backups=job.backups,
+        jerk_n_per_kg=job.jerk_n_per_kg,
+    )
 
 
 def run_episode(job: EpisodeJob) -> Episode:
@@ -122,11 +132,12 @@ def evaluate(
     model: int = 0,
     crane: str | None = None,
     backups: tuple[str, ...] = DEFAULT_BACKUPS,
+    jerk_n_per_kg: float = JERK_N_PER_KG,
 ) -> list[Episode]:
     """Episodes of ``policy`` on seeds ``seed .. seed + episodes - 1`` (``crane``: the
-    simulated crane's YAML; ``backups``: the shield's; see :class:`EpisodeJob`)."""
+    simulated crane's YAML; ``backups``, ``jerk_n_per_kg``: the shield's; see :class:`EpisodeJob`)."""
     jobs = [
-        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model, crane, backups)
+        EpisodeJob(policy, shield_n, pendulum, payload_mass, start_reserve_n, s, model, crane, backups, jerk_n_per_kg)
         for s in range(seed, seed + episodes)
     ]
     arm = "shielded" if shield_n is not None else "unshielded"
@@ -181,6 +192,9 @@ class GridConfig:
     seed: int = 200_000  #: first evaluation seed, clear of training and shield seeds
     threshold_n: float = DEFAULT_THRESHOLD_N
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
+    #: the shield's step limit's constant [N/kg] (``SafetyFilter``; a block's key and the
+    #: tables leave it out where it is the default, ``JERK_N_PER_KG``)
+    jerk_n_per_kg: float = JERK_N_PER_KG
     gifs: int = 0  #: seeds recorded as GIFs, shield off and on (first pendulum and regime)
     gif_policy: str = ""  #: a label of agents (its first model) or baselines; "": the first agent
 
@@ -227,6 +241,7 @@ class GridConfig:
             raise ConfigError("threshold_n", f"must be positive, got {threshold}")
         object.__setattr__(self, "threshold_n", threshold)
         object.__setattr__(self, "backups", backup_names(self.backups))
+        object.__setattr__(self, "jerk_n_per_kg", check_jerk(self.jerk_n_per_kg))
         as_int(self.gifs, "gifs", 0)
         if self.gif_policy and self.gif_policy not in (*agents, *self.baselines):
             raise ConfigError("gif_policy", f"expected a label of agents or baselines, got {self.gif_policy!r}")
@@ -273,17 +288,19 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
 
 
 def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True, shield: bool = True) -> Any:
-    """What a block's cells depend on: the policies, the seeds, the shield's buffer and
+    """What a block's cells depend on: the policies, the seeds, the shield's buffer,
     backups (left out where they are ``UNNAMED_BACKUPS``, as in a result saved before
-    there was a choice), its pendulum and its regime (not the other blocks, nor the GIFs); without
+    there was a choice) and step limit's constant (left out where it is the default), its pendulum and its regime (not the other blocks, nor the GIFs); without
     ``episodes``, all but the number of seeds (a block that a longer grid extends); without
-    ``shield``, all but the buffer and backups (what its unshielded arms depend on)."""
+    ``shield``, all but the shield's settings (what its unshielded arms depend on)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
         return None
     keep = ("agents", "baselines", "seed") + (("threshold_n",) if shield else ()) + (("episodes",) if episodes else ())
     key = {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
     if shield and not unnamed_backups(config):
         key["backups"] = list(config["backups"])
+    if shield and config.get("jerk_n_per_kg", JERK_N_PER_KG) != JERK_N_PER_KG:
+        key["jerk_n_per_kg"] = config["jerk_n_per_kg"]
     return key
 
 
@@ -343,7 +360,7 @@ def run_grid(
     are played, appended to its records, and ``commits`` names both commits with their
     seeds; where ``pendulums`` or ``regimes`` leave such a block out, it is returned as it
     is, with its fewer episodes (``commits``: "... only"). A saved block that differs only
-    in the shield (buffer, backups) gives its unshielded arms: only the shielded arms are
+    in the shield (buffer, backups, step limit) gives its unshielded arms: only the shielded arms are
     played (``commits``: "HERE (shield on; shield off: THEIRS)")."""
     pendulum_of_dir = {d: model_pendulum(d) for dirs in cfg.agents.values() for d in dirs}
     config = json.loads(json.dumps(asdict(cfg)))  # as it reads back from JSON
@@ -417,6 +434,7 @@ def run_grid(
                         model=k,
                         crane=regime.crane,
                         backups=cfg.backups,
+                        jerk_n_per_kg=cfg.jerk_n_per_kg,
                     )
                     for k, spec in enumerate(specs)
                 ]
@@ -477,7 +495,7 @@ def table(data: dict[str, Any], reference: str = "zv") -> str:
         f"Generated by `{data['command']}` at commit `{data['commit']}`: evaluation seeds "
         f"{cfg['seed']}..{cfg['seed'] + cfg['episodes'] - 1} for every cell ({cfg['episodes']} episodes per policy "
         "and model; a PPO row pools one model per training seed, in brackets the range over the seeds), shield "
-        f"buffer {cfg['threshold_n']:g} N{_backups_text(cfg)}.",
+        f"buffer {cfg['threshold_n']:g} N{_backups_text(cfg)}{jerk_text(cfg)}.",
     ]
     others = {k: c for k, c in data.get("block_commits", {}).items() if c != data["commit"]}
     if others:
@@ -592,6 +610,7 @@ def record_gifs(cfg: GridConfig, seeds: list[int], out_dir: Path) -> list[Path]:
                 seed,
                 crane=regime.crane,
                 backups=cfg.backups,
+                jerk_n_per_kg=cfg.jerk_n_per_kg,
             )
             env, policy = build(job, render=True)
             frames: list = []
@@ -692,6 +711,13 @@ def main(argv: list[str] | None = None) -> int:
         default=list(DEFAULT_BACKUPS),
         help=f"the shield's backups (default {' '.join(DEFAULT_BACKUPS)}; a --grid gives its own)",
     )
+    parser.add_argument(
+        "--jerk-n-per-kg",
+        type=float,
+        default=JERK_N_PER_KG,
+        metavar="N_PER_KG",
+        help=f"the shield's step limit's constant (default {JERK_N_PER_KG:g}; a --grid gives its own)",
+    )
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=200_000, help="first evaluation seed")
     parser.add_argument("--pendulum", choices=PENDULUMS, help="default: the model's, else single")
@@ -784,6 +810,7 @@ def main(argv: list[str] | None = None) -> int:
         mass = tuple(args.payload_mass) if args.payload_mass else None
         shield_n = args.threshold if args.shield else None
         backups = backup_names(args.backups, "--backups")
+        jerk = check_jerk(args.jerk_n_per_kg, "--jerk-n-per-kg")
         if not (math.isfinite(args.start_reserve) and args.start_reserve >= 0):
             raise UserError(f"--start-reserve: expected a non-negative number of newtons, got {args.start_reserve}")
         episodes = evaluate(
@@ -797,6 +824,7 @@ def main(argv: list[str] | None = None) -> int:
             args.workers,
             progress,
             backups=backups,
+            jerk_n_per_kg=jerk,
         )
     except UserError as exc:
         parser.error(str(exc))

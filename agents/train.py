@@ -61,6 +61,7 @@ def env_factory(cfg: TrainConfig):
             cfg.shield_recover,
             cfg.shield_pushes,
             cfg.shield_backups,
+            cfg.shield_jerk_n_per_kg,
         )
 
     return make
@@ -92,6 +93,7 @@ def fast_vec_env(cfg: TrainConfig, num_envs: int, seed: int, monitor: Path | Non
             recover=cfg.shield_recover,
             pushes=cfg.shield_pushes,
             backups=cfg.shield_backups,
+            jerk_n_per_kg=cfg.shield_jerk_n_per_kg,
         )
     venv = SB3VecEnvAdapter(envs)
     venv.seed(seed)

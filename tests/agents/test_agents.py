@@ -14,7 +14,7 @@ from agents.config import TrainConfig, load_train_config
 from agents.envs import ResidualOnBaseline, make_env
 from crane_gym.configio import ConfigError
 from crane_gym.experiments.rollout import Episode
-from crane_gym.wrappers.shield import DEFAULT_BACKUPS
+from crane_gym.wrappers.shield import DEFAULT_BACKUPS, JERK_N_PER_KG
 
 CONFIGS = sorted(Path("configs/train").glob("*.yaml"))
 
@@ -52,6 +52,7 @@ def test_committed_train_configs_load(path):
         ({"shield": True, "shield_pushes": 1}, "shield_pushes"),
         ({"shield": True, "shield_backups": ["brake_soft"]}, "shield_backups"),
         ({"shield": True, "shield_backups": "brake_half"}, "shield_backups"),
+        ({"shield": True, "shield_jerk_n_per_kg": 0.0}, "shield_jerk_n_per_kg"),
     ],
 )
 def test_bad_train_configs_name_the_field(tmp_path, data, field):
@@ -353,6 +354,38 @@ def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, m
     assert exit_.value.code == 2 and "--backups: unknown backup 'brake_soft'" in capsys.readouterr().err
 
 
+def test_a_grid_shields_with_its_step_limit_and_keys_its_blocks_by_it_where_not_the_default(capsys):
+    from crane_gym.wrappers import StabilityShield
+
+    with pytest.raises(ConfigError) as err:
+        evaluate.GridConfig(agents={}, jerk_n_per_kg=-1.0)
+    assert err.value.field == "jerk_n_per_kg"
+    grid = dict(agents={}, baselines=("zv",), regimes={"nominal": {}}, episodes=1, seed=7)
+    default, lower = evaluate.GridConfig(**grid), evaluate.GridConfig(**grid, jerk_n_per_kg=30.0)
+
+    def key(cfg, shield=True):
+        return evaluate._block_key(json.loads(json.dumps(evaluate.asdict(cfg))), "single", "nominal", shield=shield)
+
+    saved = json.loads(json.dumps(evaluate.asdict(default)))
+    before = {k: v for k, v in saved.items() if k != "jerk_n_per_kg"}  # saved before the field
+    assert key(default) == evaluate._block_key(before, "single", "nominal") != key(lower)
+    assert key(default, shield=False) == key(lower, shield=False)  # the unshielded arms are shared
+    data = {"command": "t", "commit": "x", "config": evaluate.asdict(lower), "cells": {}}
+    assert ", step limit 30 N/kg." in evaluate.table(data)
+    assert "step limit" not in evaluate.table({**data, "config": before})
+    env, _ = evaluate.build(evaluate.EpisodeJob("zv", 20.0, "single", None, 0.0, 7, jerk_n_per_kg=30.0))
+    try:
+        shielded = env
+        while not isinstance(shielded, StabilityShield):
+            shielded = shielded.env
+        assert shielded.shield.jerk_n_per_kg == 30.0
+    finally:
+        env.close()
+    with pytest.raises(SystemExit) as exit_:
+        evaluate.main(["--policy", "zv", "--shield", "on", "--episodes", "1", "--jerk-n-per-kg", "0"])
+    assert exit_.value.code == 2 and "--jerk-n-per-kg: expected" in capsys.readouterr().err
+
+
 def test_a_grid_with_another_shield_plays_only_its_shielded_arms(tmp_path, monkeypatch):
     """A saved block that differs only in the shield (backups, buffer) gives its
     unshielded arms, and the block's commit says so; one of other seeds does not."""
@@ -363,7 +396,8 @@ def test_a_grid_with_another_shield_plays_only_its_shielded_arms(tmp_path, monke
     played = []
     real = evaluate.evaluate
     monkeypatch.setattr(evaluate, "evaluate", lambda *a, **k: played.append(a[1]) or real(*a, **k))
-    for other in (evaluate.GridConfig(**grid), evaluate.GridConfig(**{**grid, "threshold_n": 15.0})):
+    others = [{}, {"threshold_n": 15.0}, {"backups": ["brake_half", "brake_full"], "jerk_n_per_kg": 30.0}]
+    for other in (evaluate.GridConfig(**{**grid, **changes}) for changes in others):
         played.clear()
         commits = {}
         cells = evaluate.run_grid(other, 1, False, tmp_path, commits=commits)
@@ -616,6 +650,8 @@ def test_full_action_training_through_the_batched_shield(tmp_path):
     assert venv.venv.venv.shield.backups == DEFAULT_BACKUPS
     quarter = train.make_venv(cfg.replace(shield_backups=["brake_full", "brake_quarter"]), 2, 0)
     assert quarter.venv.venv.shield.backups == ("brake_quarter", "brake_full")
+    assert venv.venv.venv.shield.jerk_n_per_kg == JERK_N_PER_KG
+    assert train.make_venv(cfg.replace(shield_jerk_n_per_kg=30.0), 2, 0).venv.venv.shield.jerk_n_per_kg == 30.0
 
 
 def test_init_from_fine_tunes_the_named_run(tmp_path, capsys):
