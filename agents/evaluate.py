@@ -58,7 +58,7 @@ from crane_gym.experiments.rollout import (
     run_parallel,
     summarize,
 )
-from crane_gym.experiments.shield import jerk_text, kept_deliveries, time_cost, unnamed_backups
+from crane_gym.experiments.shield import jerk_text, kept_deliveries, time_cost, unnamed_backups, unnamed_jerk
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 from crane_gym.wrappers.shield import DEFAULT_BACKUPS, DEFAULT_THRESHOLD_N, JERK_N_PER_KG, backup_names, check_jerk
@@ -193,7 +193,7 @@ class GridConfig:
     threshold_n: float = DEFAULT_THRESHOLD_N
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
     #: the shield's step limit's constant [N/kg] (``SafetyFilter``; a block's key and the
-    #: tables leave it out where it is the default, ``JERK_N_PER_KG``)
+    #: tables leave it out where it is ``UNNAMED_JERK_N_PER_KG``, ``experiments.shield``)
     jerk_n_per_kg: float = JERK_N_PER_KG
     gifs: int = 0  #: seeds recorded as GIFs, shield off and on (first pendulum and regime)
     gif_policy: str = ""  #: a label of agents (its first model) or baselines; "": the first agent
@@ -290,7 +290,7 @@ def _spread(per_seed: list[dict[str, Any]], key: str) -> dict[str, float] | None
 def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True, shield: bool = True) -> Any:
     """What a block's cells depend on: the policies, the seeds, the shield's buffer,
     backups (left out where they are ``UNNAMED_BACKUPS``, as in a result saved before
-    there was a choice) and step limit's constant (left out where it is the default), its pendulum and its regime (not the other blocks, nor the GIFs); without
+    there was a choice) and step limit's constant (left out where it is ``UNNAMED_JERK_N_PER_KG``), its pendulum and its regime (not the other blocks, nor the GIFs); without
     ``episodes``, all but the number of seeds (a block that a longer grid extends); without
     ``shield``, all but the shield's settings (what its unshielded arms depend on)."""
     if not isinstance(config, dict) or regime not in config.get("regimes", {}):
@@ -299,7 +299,7 @@ def _block_key(config: Any, pendulum: str, regime: str, episodes: bool = True, s
     key = {**{k: config.get(k) for k in keep}, "pendulum": pendulum, "regime": config["regimes"][regime]}
     if shield and not unnamed_backups(config):
         key["backups"] = list(config["backups"])
-    if shield and config.get("jerk_n_per_kg", JERK_N_PER_KG) != JERK_N_PER_KG:
+    if shield and not unnamed_jerk(config):
         key["jerk_n_per_kg"] = config["jerk_n_per_kg"]
     return key
 

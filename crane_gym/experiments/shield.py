@@ -187,9 +187,9 @@ def shield_eval(
     if fast_envs is not None:
         for name in arms:
             result[name].update(stochastic=stochastic, max_steps=max_steps)
-    result["shielded"].update(threshold_n=threshold_n, recover=recover, pushes=pushes, backups=list(backups))
-    if jerk_n_per_kg != JERK_N_PER_KG:
-        result["shielded"]["jerk_n_per_kg"] = jerk_n_per_kg
+    result["shielded"].update(
+        threshold_n=threshold_n, recover=recover, pushes=pushes, backups=list(backups), jerk_n_per_kg=jerk_n_per_kg
+    )
     result["shield_time_cost"] = time_cost(arms["unshielded"], arms["shielded"], threshold_n)
     result["kept_deliveries"] = kept_deliveries(arms["unshielded"], arms["shielded"], threshold_n)
     return result
@@ -349,7 +349,7 @@ class EvalConfig:
     pushes: bool = DEFAULT_PUSHES  #: the shield's held pushes (``SafetyFilter``)
     backups: tuple[str, ...] = DEFAULT_BACKUPS  #: the shield's backups (``SafetyFilter``, ``BACKUPS``)
     #: the shield's step limit's constant [N/kg] (``SafetyFilter``; a cell's key and the
-    #: tables leave it out where it is the default, ``JERK_N_PER_KG``)
+    #: tables leave it out where it is ``UNNAMED_JERK_N_PER_KG``)
     jerk_n_per_kg: float = JERK_N_PER_KG
     #: None: in PyBullet; a number: on the fast env, that many envs at a time (``fast_arm``)
     fast_envs: int | None = None
@@ -484,6 +484,18 @@ def unnamed_backups(config: dict[str, Any]) -> bool:
     return tuple(config.get("backups", UNNAMED_BACKUPS)) == UNNAMED_BACKUPS
 
 
+#: The step limit's constant [N/kg] of every shield result saved before it was a setting (a
+#: config without ``jerk_n_per_kg``): the key of a cell or of a grid block leaves the
+#: constant out where it is this, so such results still match, also after a change of
+#: ``JERK_N_PER_KG``; the tables name another.
+UNNAMED_JERK_N_PER_KG = 45.0
+
+
+def unnamed_jerk(config: dict[str, Any]) -> bool:
+    """Whether a saved config ran the shield's step limit at ``UNNAMED_JERK_N_PER_KG``."""
+    return config.get("jerk_n_per_kg", UNNAMED_JERK_N_PER_KG) == UNNAMED_JERK_N_PER_KG
+
+
 def _cell_key(config: dict[str, Any], name: str) -> dict[str, Any]:
     """What a cell's result depends on: the config but its list of cells and ``against``
     (the seeds, payloads, buffer, recovery, pushes, backups, simulator), and the cell itself."""
@@ -491,7 +503,7 @@ def _cell_key(config: dict[str, Any], name: str) -> dict[str, Any]:
     key = {k: v for k, v in config.items() if k not in drop}
     if unnamed_backups(key):
         key.pop("backups", None)  # the key of a cell saved before there was a choice
-    if key.get("jerk_n_per_kg", JERK_N_PER_KG) == JERK_N_PER_KG:
+    if unnamed_jerk(key):
         key.pop("jerk_n_per_kg", None)  # likewise: the step limit's constant before it was a setting
     return {**key, "cell": name}
 
@@ -646,7 +658,7 @@ def read_cells(path: str | Path, field: str) -> dict[str, Any]:
 def _shield_of(config: dict[str, Any]) -> str:
     """The shield and conditions of a ``shield_eval.json``'s config in words: the
     simulator, the payloads, the buffer, the backups and a step limit's constant other than
-    the default (the settings a safety count pools by)."""
+    ``UNNAMED_JERK_N_PER_KG`` (the settings a safety count pools by)."""
     where = "PyBullet" if config.get("fast_envs") is None else "the fast env"
     mass = config.get("payload_mass")
     payload = f"payload {mass[0]:g}-{mass[1]:g} kg" if mass else "the env's default payloads"
@@ -656,9 +668,8 @@ def _shield_of(config: dict[str, Any]) -> str:
 
 
 def jerk_text(config: dict[str, Any]) -> str:
-    """A config's step limit's constant in words, where it is not the default (``JERK_N_PER_KG``)."""
-    jerk = config.get("jerk_n_per_kg", JERK_N_PER_KG)
-    return "" if jerk == JERK_N_PER_KG else f", step limit {jerk:g} N/kg"
+    """A config's step limit's constant in words, where it is not ``UNNAMED_JERK_N_PER_KG``."""
+    return "" if unnamed_jerk(config) else f", step limit {config['jerk_n_per_kg']:g} N/kg"
 
 
 def safety_count(

@@ -354,14 +354,17 @@ def test_a_grid_shields_with_its_backups_and_keys_its_blocks_by_them(tmp_path, m
     assert exit_.value.code == 2 and "--backups: unknown backup 'brake_soft'" in capsys.readouterr().err
 
 
-def test_a_grid_shields_with_its_step_limit_and_keys_its_blocks_by_it_where_not_the_default(capsys):
+def test_a_grid_shields_with_its_step_limit_and_keys_its_blocks_by_it_where_not_the_unnamed_one(capsys):
     from crane_gym.wrappers import StabilityShield
 
     with pytest.raises(ConfigError) as err:
         evaluate.GridConfig(agents={}, jerk_n_per_kg=-1.0)
     assert err.value.field == "jerk_n_per_kg"
+    from crane_gym.experiments.shield import UNNAMED_JERK_N_PER_KG
+
     grid = dict(agents={}, baselines=("zv",), regimes={"nominal": {}}, episodes=1, seed=7)
-    default, lower = evaluate.GridConfig(**grid), evaluate.GridConfig(**grid, jerk_n_per_kg=30.0)
+    default = evaluate.GridConfig(**grid, jerk_n_per_kg=UNNAMED_JERK_N_PER_KG)
+    lower = evaluate.GridConfig(**grid, jerk_n_per_kg=30.0)
 
     def key(cfg, shield=True):
         return evaluate._block_key(json.loads(json.dumps(evaluate.asdict(cfg))), "single", "nominal", shield=shield)

@@ -275,19 +275,20 @@ def test_a_cell_saved_without_backups_is_keyed_as_half_and_full_braking():
     assert shield.unnamed_backups(old) and not shield.unnamed_backups(quarter)
 
 
-def test_the_step_limit_constant_keys_a_cell_only_where_it_is_not_the_default():
-    """A cell run at the default step limit (``JERK_N_PER_KG``, or saved before it was a
-    setting) has the key it had; another constant keys it apart, and its shield's words (the
-    tables, the safety count's pools) name it."""
+def test_a_cell_saved_without_a_step_limit_constant_is_keyed_as_the_unnamed_one():
+    """A cell saved before the step limit's constant was a setting (no ``jerk_n_per_kg``)
+    has the key of one at ``UNNAMED_JERK_N_PER_KG``, whatever the default; another constant
+    keys a cell apart, and its shield's words (the tables, the safety count's pools) name it."""
     from crane_gym.experiments import shield
-    from crane_gym.wrappers.shield import JERK_N_PER_KG
 
     old = {"seed": 0, "threshold_n": 20.0, "backups": ["brake_quarter", "brake_half", "brake_full"]}
-    default, lower = {**old, "jerk_n_per_kg": JERK_N_PER_KG}, {**old, "jerk_n_per_kg": 30.0}
-    assert shield._cell_key(default, "single/zv") == shield._cell_key(old, "single/zv")
+    named, lower = {**old, "jerk_n_per_kg": shield.UNNAMED_JERK_N_PER_KG}, {**old, "jerk_n_per_kg": 30.0}
+    assert shield.UNNAMED_JERK_N_PER_KG == 45.0  # the constant before it was a setting: never changes
+    assert shield._cell_key(named, "single/zv") == shield._cell_key(old, "single/zv")
     assert shield._cell_key(lower, "single/zv") != shield._cell_key(old, "single/zv")
-    assert shield._shield_of(default) == shield._shield_of(old)
+    assert shield._shield_of(named) == shield._shield_of(old)
     assert shield._shield_of(lower) == shield._shield_of(old) + ", step limit 30 N/kg"
+    assert shield.unnamed_jerk(old) and not shield.unnamed_jerk(lower)
 
 
 @pytest.mark.parametrize("shielded", [False, True])
