@@ -195,7 +195,7 @@ def test_record_errors_are_one_line(capsys, tmp_path):
     assert "--policy" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("command", ["record", "shield-eval"])
+@pytest.mark.parametrize("command", ["record", "shield-eval", "shield-trace"])
 def test_policy_help_lists_every_named_policy(command, capsys):
     from crane_gym.cli import main
     from crane_gym.experiments.policies import NAMES

@@ -1,5 +1,5 @@
-"""``shield-eval``, ``shield-eval-all``, ``shield-compare``, ``shield-cost``, ``shield-safety``,
-``shield-calibrate``: the stability shield's experiments."""
+"""``shield-eval``, ``shield-trace``, ``shield-eval-all``, ``shield-compare``, ``shield-cost``,
+``shield-safety``, ``shield-calibrate``: the stability shield's experiments."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import argparse
 import dataclasses
 import json
 from pathlib import Path
+from typing import Any
 
 from crane_gym.cli.common import add_batch_args, at_least, batch_command, emit
 from crane_gym.errors import UserError
@@ -14,8 +15,10 @@ from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
 
-def cmd_shield_eval(args: argparse.Namespace) -> None:
-    from crane_gym.experiments.shield import shield_eval
+def _shield_settings(args: argparse.Namespace) -> dict[str, Any]:
+    """The shield's settings of ``_add_shield_args``' flags, each checked (the defaults
+    where a flag is not given): ``threshold_n``, ``recover``, ``pushes``, ``backups``,
+    ``jerk_n_per_kg``."""
     from crane_gym.wrappers.shield import (
         DEFAULT_BACKUPS,
         DEFAULT_PUSHES,
@@ -26,6 +29,20 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
         check_jerk,
     )
 
+    return {
+        "threshold_n": DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold,
+        "recover": DEFAULT_RECOVER if args.recover is None else args.recover,
+        "pushes": DEFAULT_PUSHES if args.pushes is None else args.pushes,
+        "backups": backup_names(args.backups or DEFAULT_BACKUPS, "--backups"),
+        "jerk_n_per_kg": check_jerk(
+            JERK_N_PER_KG if args.jerk_n_per_kg is None else args.jerk_n_per_kg, "--jerk-n-per-kg"
+        ),
+    }
+
+
+def cmd_shield_eval(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.shield import shield_eval
+
     at_least(args.episodes, "--episodes")
     at_least(args.workers, "--workers")
     if args.fast_envs is not None:
@@ -33,31 +50,40 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
     if args.max_steps is not None:
         at_least(args.max_steps, "--max-steps")
     mass = tuple(args.payload_mass) if args.payload_mass else None
-    threshold = DEFAULT_THRESHOLD_N if args.threshold is None else args.threshold
+    shield = _shield_settings(args)
     result = shield_eval(
         args.pendulum,
         args.policy,
         args.episodes,
         mass,
-        threshold,
-        args.seed,
-        args.workers,
-        recover=DEFAULT_RECOVER if args.recover is None else args.recover,
-        pushes=DEFAULT_PUSHES if args.pushes is None else args.pushes,
-        backups=backup_names(args.backups or DEFAULT_BACKUPS, "--backups"),
+        seed=args.seed,
+        workers=args.workers,
         progress=not args.json,
         fast_envs=args.fast_envs,
         stochastic=args.stochastic,
         max_steps=args.max_steps,
-        jerk_n_per_kg=check_jerk(
-            JERK_N_PER_KG if args.jerk_n_per_kg is None else args.jerk_n_per_kg, "--jerk-n-per-kg"
-        ),
+        **shield,
     )
     lines = []
     for arm, r in result.items():
         shown = {k: v for k, v in r.items() if k != "records"}
         lines.append(f"{arm:16s} " + ", ".join(f"{k} {v}" for k, v in shown.items()))
     emit(args, result, "\n".join(lines))
+
+
+def cmd_shield_trace(args: argparse.Namespace) -> None:
+    from crane_gym.experiments.policies import check_policy
+    from crane_gym.experiments.shield import Job, describe_trace, shield_trace
+
+    at_least(args.every, "--every")
+    check_policy(args.policy, "--policy")
+    mass = tuple(args.payload_mass) if args.payload_mass else None
+    if mass is not None and not 0 < mass[0] <= mass[1]:
+        raise UserError(f"--payload-mass: need 0 < LO <= HI, got {list(mass)}")
+    shield = _shield_settings(args)
+    job = Job(args.pendulum, args.policy, mass, seed=args.seed, **shield)
+    result = shield_trace(job)
+    emit(args, result, describe_trace(result, args.every))
 
 
 def cmd_shield_eval_all(args: argparse.Namespace) -> None:
@@ -168,14 +194,8 @@ def cmd_shield_calibrate(args: argparse.Namespace) -> None:
     emit(args, result, "\n".join(lines))
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("shield-eval", help="the same policy and seeds with and without the stability shield")
-    p.add_argument(
-        "--policy",
-        default="aggressive",
-        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
-    )
-    p.add_argument("--episodes", type=int, default=20)
+def _add_shield_args(p: argparse.ArgumentParser) -> None:
+    """The episode's payloads and pendulum and the shield's settings (``_shield_settings``)."""
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
     p.add_argument("--pendulum", choices=PENDULUMS, default="single")
     p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the shield's, DEFAULT_THRESHOLD_N)")
@@ -203,6 +223,17 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the shield's step limit's constant: the action may change by R_rest / (N_PER_KG (m + JERK_MASS_KG)) per "
         "step (default: the shield's, JERK_N_PER_KG)",
     )
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("shield-eval", help="the same policy and seeds with and without the stability shield")
+    p.add_argument(
+        "--policy",
+        default="aggressive",
+        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
+    )
+    p.add_argument("--episodes", type=int, default=20)
+    _add_shield_args(p)
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
     p.add_argument("--workers", type=int, default=1, help="processes (PyBullet)")
     p.add_argument(
@@ -221,6 +252,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", action="store_true", help="the summaries and per-episode records as one JSON line")
     p.set_defaults(func=cmd_shield_eval)
+
+    p = sub.add_parser(
+        "shield-trace",
+        help="one episode step by step without and with the shield: where the shield passes or changes the "
+        "proposal, why, and what it executes",
+    )
+    p.add_argument(
+        "--policy",
+        default="aggressive",
+        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="the episode's seed")
+    _add_shield_args(p)
+    p.add_argument("--every", type=int, default=1, metavar="N", help="print every N-th step (and the last)")
+    p.add_argument("--json", action="store_true", help="both arms' records and every step's row as one JSON line")
+    p.set_defaults(func=cmd_shield_trace)
 
     p = sub.add_parser("shield-eval-all", help="every cell of a config with and without the shield (results/shield)")
     add_batch_args(p, "configs/shield/eval.yaml", "results/shield")

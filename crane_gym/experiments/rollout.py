@@ -89,11 +89,13 @@ def play(
     frames: list | None = None,
     max_steps: int | None = None,
     model: int = 0,
+    trace: list[dict[str, Any]] | None = None,
 ) -> Episode:
     """One episode from ``env.reset(seed=seed)`` until it terminates, is truncated, or
     ``max_steps`` control steps have run. ``policy`` maps an observation to an action; a
     ``policy.reset()`` is called after the env's reset where the policy has one. With
-    ``frames``, ``env.render()`` after the reset and each step is appended to it."""
+    ``frames``, ``env.render()`` after the reset and each step is appended to it; with
+    ``trace``, each step's row (:func:`trace_row`)."""
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset()
@@ -112,6 +114,8 @@ def play(
         lowest = min(lowest, info["margin_deg"])
         now = _reserve(info)
         least = now if least is None else least if now is None else min(least, now)
+        if trace is not None:
+            trace.append(trace_row(steps, info, now))
         if "shield" in info:
             interventions += bool(info["shield"]["intervened"])
             infeasible += bool(info["shield"]["infeasible"])
@@ -135,6 +139,33 @@ def play(
         final_distance_m=float(info["distance"]) if "distance" in info else None,
         refusals=dict(sorted(refusals.items())),
     )
+
+
+#: The shield report's fields a trace row keeps (``ShieldReport``).
+TRACED = (
+    "intervened",
+    "refused",
+    "recovering",
+    "replay",
+    "push",
+    "infeasible",
+    "backup",
+    "predicted_reserve_n",
+    "level_n",
+)
+
+
+def trace_row(step: int, info: dict[str, Any], reserve_n: float | None) -> dict[str, Any]:
+    """One step of :func:`play`'s ``trace``: the step (from 1), the distance to the target
+    [m], the simulated holding-load reserve [N] and, shielded, ``TRACED`` of the shield's
+    report with the proposed and executed actions (normalized)."""
+    row: dict[str, Any] = {"step": step, "distance_m": info.get("distance"), "reserve_n": reserve_n}
+    report = info.get("shield")
+    if report is not None:
+        row.update({k: report[k] for k in TRACED})
+        for k in ("proposed", "executed"):
+            row[k] = [round(float(x), 4) for x in report[k]]
+    return row
 
 
 def _count_refusals(counts: Counter[str], refused: str) -> None:

@@ -58,8 +58,9 @@ class Job(NamedTuple):
     jerk_n_per_kg: float = JERK_N_PER_KG  #: the shield's step limit's constant (``SafetyFilter``)
 
 
-def run_episode(job: Job) -> Episode:
-    """One episode of ``job`` (:func:`~crane_gym.experiments.rollout.play`)."""
+def run_episode(job: Job, trace: list[dict[str, Any]] | None = None) -> Episode:
+    """One episode of ``job`` (:func:`~crane_gym.experiments.rollout.play`; ``trace``: its
+    rows, :func:`~crane_gym.experiments.rollout.trace_row`)."""
     from crane_gym.experiments.policies import make
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
@@ -75,9 +76,56 @@ def run_episode(job: Job) -> Episode:
         jerk_n_per_kg=job.jerk_n_per_kg,
     )
     try:
-        return play(env, policy, job.seed)
+        return play(env, policy, job.seed, trace=trace)
     finally:
         env.close()
+
+
+def shield_trace(job: Job) -> dict[str, Any]:
+    """``job``'s episode step by step without the shield and with it at ``job.threshold_n``
+    (``crane-gym shield-trace``): per arm the episode's record and its ``steps`` (rows of
+    :func:`~crane_gym.experiments.rollout.trace_row`)."""
+    out = {}
+    for name, threshold in (("unshielded", None), ("shielded", job.threshold_n)):
+        rows: list[dict[str, Any]] = []
+        episode = run_episode(job._replace(threshold_n=threshold), rows)
+        out[name] = {"record": episode.as_dict(4), "steps": rows}
+    return out
+
+
+def describe_trace(trace: dict[str, Any], every: int = 1) -> str:
+    """A :func:`shield_trace` as text: each arm's outcome, then every ``every``-th step (and
+    the last) of the shielded arm beside the unshielded arm's distance at that step: whether
+    the shield passed the proposal or changed it (why: the refusals, and whether it
+    recovered, replayed, pushed or was infeasible), the backup of the executed plan."""
+    off, on = trace["unshielded"], trace["shielded"]
+    lines = [
+        f"{name}: {arm['record']['outcome']} after {arm['record']['time_s']:.2f} s, "
+        f"{arm['record']['interventions']} interventions"
+        for name, arm in trace.items()
+    ]
+    lines.append(
+        "step | distance off / on [m] | reserve on [N] | level [N] | predicted [N] | shield | proposed -> executed"
+    )
+    steps = on["steps"]
+
+    def num(x: float | None) -> str:
+        return "-" if x is None else f"{x:.2f}"
+
+    for k, row in enumerate(steps):
+        if k % every and k != len(steps) - 1:
+            continue
+        other = off["steps"][k]["distance_m"] if k < len(off["steps"]) else None
+        flags = [f for f in ("recovering", "replay", "push", "infeasible") if row[f]]
+        why = "+".join([row["refused"], *flags] if row["refused"] else flags) or "changed"
+        what = f"changed: {why}" if row["intervened"] else "passed"
+        proposed, executed = (" ".join(f"{x:+.2f}" for x in row[name]) for name in ("proposed", "executed"))
+        lines.append(
+            f"{row['step']:4d} | {num(other)} / {num(row['distance_m'])} | {num(row['reserve_n'])} | "
+            f"{row['level_n']:.1f} | {row['predicted_reserve_n']:.1f} | {what} ({row['backup'] or 'none'}) | "
+            f"[{proposed}] -> [{executed}]"
+        )
+    return "\n".join(lines)
 
 
 def _bucked(e: Episode) -> bool:

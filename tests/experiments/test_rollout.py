@@ -126,6 +126,34 @@ def test_play_counts_steps_and_ends_at_max_steps():
     assert e.final_distance_m == pytest.approx(infos[-1]["distance"]) and e.final_distance_m > 0.2  # not delivered
 
 
+def test_a_trace_follows_the_episode_it_records(capsys):
+    """``shield-trace``: each arm's rows are its episode's steps (one per control step,
+    the last at its end), the shielded rows count its interventions and its refusals, and
+    carry what the shield executed; the unshielded rows carry no shield; the text shows
+    each arm's outcome and the chosen steps."""
+    from crane_gym.cli import main
+    from crane_gym.experiments.shield import Job, describe_trace, shield_trace
+
+    trace = shield_trace(Job("single", "zv", (1.5, 2.5), 20.0, 3))
+    for arm in ("unshielded", "shielded"):
+        rows, record = trace[arm]["steps"], trace[arm]["record"]
+        assert [r["step"] for r in rows] == list(range(1, record["steps"] + 1))
+        assert rows[-1]["distance_m"] == pytest.approx(record["final_distance_m"], abs=1e-4)
+        assert min(r["reserve_n"] for r in rows) >= record["min_reserve_n"] - 1e-4
+    off, on = trace["unshielded"]["steps"], trace["shielded"]["steps"]
+    assert "intervened" not in off[0]
+    assert sum(r["intervened"] for r in on) == trace["shielded"]["record"]["interventions"] > 0
+    refused = sum(len(r["refused"].split("+")) for r in on if r["refused"])
+    assert refused == sum(trace["shielded"]["record"]["refusals"].values())
+    changed = next(r for r in on if r["intervened"])
+    assert changed["executed"] != changed["proposed"] and len(changed["executed"]) == 4
+    text = describe_trace(trace, every=50).splitlines()
+    assert text[0].startswith("unshielded: ") and text[1].startswith("shielded: ")
+    assert len(text) == 3 + len(range(0, len(on), 50)) + ((len(on) - 1) % 50 != 0)
+    assert main(["shield-trace", "--policy", "zv", "--every", "0"]) == 2
+    assert "--every" in capsys.readouterr().err
+
+
 def test_kept_deliveries_clear_of_the_buffer():
     from crane_gym.experiments.shield import kept_deliveries
 
