@@ -1,5 +1,6 @@
 """The one episode loop, record, runner and summary (crane_gym.experiments.rollout)."""
 
+import json
 from dataclasses import replace
 
 import gymnasium
@@ -147,6 +148,7 @@ def test_a_trace_follows_the_episode_it_records(capsys):
     assert refused == sum(trace["shielded"]["record"]["refusals"].values())
     changed = next(r for r in on if r["intervened"])
     assert changed["executed"] != changed["proposed"] and len(changed["executed"]) == 4
+    assert json.loads(json.dumps(trace)) == trace  # what --json prints
     text = describe_trace(trace, every=50).splitlines()
     assert text[0].startswith("unshielded: ") and text[1].startswith("shielded: ")
     assert len(text) == 3 + len(range(0, len(on), 50)) + ((len(on) - 1) % 50 != 0)
