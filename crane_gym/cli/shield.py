@@ -76,13 +76,15 @@ def cmd_shield_trace(args: argparse.Namespace) -> None:
     from crane_gym.experiments.shield import Job, describe_trace, shield_trace
 
     at_least(args.every, "--every")
+    if args.max_steps is not None:
+        at_least(args.max_steps, "--max-steps")
     check_policy(args.policy, "--policy")
     mass = tuple(args.payload_mass) if args.payload_mass else None
     if mass is not None and not 0 < mass[0] <= mass[1]:
         raise UserError(f"--payload-mass: need 0 < LO <= HI, got {list(mass)}")
     shield = _shield_settings(args)
     job = Job(args.pendulum, args.policy, mass, seed=args.seed, **shield)
-    result = shield_trace(job)
+    result = shield_trace(job, args.fast, args.max_steps)
     emit(args, result, describe_trace(result, args.every))
 
 
@@ -266,6 +268,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="the episode's seed")
     _add_shield_args(p)
     p.add_argument("--every", type=int, default=1, metavar="N", help="print every N-th step (and the last)")
+    p.add_argument(
+        "--fast", action="store_true", help="on the fast env (reduced model): random, aggressive or a full-action model"
+    )
+    p.add_argument("--max-steps", type=int, metavar="N", help="only the first N control steps (default: the episode)")
     p.add_argument("--json", action="store_true", help="both arms' records and every step's row as one JSON line")
     p.set_defaults(func=cmd_shield_trace)
 

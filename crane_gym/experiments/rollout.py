@@ -180,14 +180,18 @@ def play_vector(
     seeds: Sequence[int],
     desc: str = "episodes",
     progress: bool = True,
+    trace: list[dict[str, Any]] | None = None,
 ) -> list[Episode]:
     """:func:`play` for a vector env without autoreset (the fast env,
     ``autoreset=False``, shielded or not): one episode per seed of ``seeds``, in order,
     each env reset with the next seed (``options["reset_mask"]``) when its episode ends,
-    so an episode depends on its seed alone. ``policy`` maps the (N, obs) observations to
+    so an episode depends on its seed alone (through ``VectorStabilityShield`` not always:
+    the batched shield predicts every crane over the horizon and sample times of the whole
+    batch, so a long shielded episode may depend on its batch mates). ``policy`` maps the (N, obs) observations to
     (N, 4) actions; ``policy.reset(mask, seeds)`` is called after each reset where the
     policy has one (``seeds``: one per env, None where not reset). Returns the episodes in
-    the order of ``seeds``."""
+    the order of ``seeds``. With ``trace``, the rows of the first seed's episode
+    (:func:`trace_row`)."""
     from tqdm import tqdm
 
     n = envs.num_envs
@@ -212,7 +216,14 @@ def play_vector(
             steps += 1
             ret += np.asarray(reward, dtype=float)
             lowest = np.minimum(lowest, info["margin_deg"])
-            least = np.minimum(least, _least_reserves(info))
+            now = _least_reserves(info)
+            least = np.minimum(least, now)
+            if trace is not None and current[0] == seeds[0] and active[0]:
+                first = {"distance": float(info["distance"][0])}
+                if "shield" in info:
+                    first["shield"] = {k: np.asarray(v)[0] for k, v in info["shield"].items()}
+                    first["shield"] = {k: v if v.ndim else v.item() for k, v in first["shield"].items()}
+                trace.append(trace_row(int(steps[0]), first, float(now[0])))
             if "shield" in info:
                 flag = np.asarray(info["shield"]["infeasible"], dtype=bool)
                 interventions += np.asarray(info["shield"]["intervened"], dtype=bool)

@@ -58,9 +58,10 @@ class Job(NamedTuple):
     jerk_n_per_kg: float = JERK_N_PER_KG  #: the shield's step limit's constant (``SafetyFilter``)
 
 
-def run_episode(job: Job, trace: list[dict[str, Any]] | None = None) -> Episode:
+def run_episode(job: Job, trace: list[dict[str, Any]] | None = None, max_steps: int | None = None) -> Episode:
     """One episode of ``job`` (:func:`~crane_gym.experiments.rollout.play`; ``trace``: its
-    rows, :func:`~crane_gym.experiments.rollout.trace_row`)."""
+    rows, :func:`~crane_gym.experiments.rollout.trace_row`; ``max_steps``: cut after that
+    many control steps)."""
     from crane_gym.experiments.policies import make
 
     kwargs = {} if job.payload_mass is None else {"payload_mass_range": tuple(job.payload_mass)}
@@ -76,19 +77,24 @@ def run_episode(job: Job, trace: list[dict[str, Any]] | None = None) -> Episode:
         jerk_n_per_kg=job.jerk_n_per_kg,
     )
     try:
-        return play(env, policy, job.seed, trace=trace)
+        return play(env, policy, job.seed, max_steps=max_steps, trace=trace)
     finally:
         env.close()
 
 
-def shield_trace(job: Job) -> dict[str, Any]:
+def shield_trace(job: Job, fast: bool = False, max_steps: int | None = None) -> dict[str, Any]:
     """``job``'s episode step by step without the shield and with it at ``job.threshold_n``
-    (``crane-gym shield-trace``): per arm the episode's record and its ``steps`` (rows of
-    :func:`~crane_gym.experiments.rollout.trace_row`)."""
+    (``crane-gym shield-trace``), in PyBullet or, ``fast``, on the fast env (one env,
+    :func:`fast_arm`), the first ``max_steps`` control steps (None: all): per arm the
+    episode's record and its ``steps`` (rows of :func:`~crane_gym.experiments.rollout.trace_row`)."""
     out = {}
     for name, threshold in (("unshielded", None), ("shielded", job.threshold_n)):
         rows: list[dict[str, Any]] = []
-        episode = run_episode(job._replace(threshold_n=threshold), rows)
+        if fast:
+            shield = (job.recover, 1, False, job.pushes, job.backups, None, max_steps, job.jerk_n_per_kg)
+            (episode,) = fast_arm(job.pendulum, job.policy, [job.seed], job.payload_mass, threshold, *shield, rows)
+        else:
+            episode = run_episode(job._replace(threshold_n=threshold), rows, max_steps)
         out[name] = {"record": episode.as_dict(4), "steps": rows}
     return out
 
@@ -151,13 +157,15 @@ def fast_arm(
     stochastic_seed: int | None = None,
     max_steps: int | None = None,
     jerk_n_per_kg: float = JERK_N_PER_KG,
+    trace: list[dict[str, Any]] | None = None,
 ) -> list[Episode]:
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
     :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
     unshielded; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: its settings); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s
     (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
-    episode truncated after that many control steps (None: the env's time limit)."""
+    episode truncated after that many control steps (None: the env's time limit); ``trace``:
+    the first seed's rows (:func:`~crane_gym.experiments.rollout.play_vector`)."""
     from crane_gym.envs.fast import DEFAULT_MAX_EPISODE_STEPS, MobileBoomCraneFastVecEnv
     from crane_gym.experiments.policies import vector
     from crane_gym.wrappers.shield import VectorStabilityShield
@@ -175,7 +183,8 @@ def fast_arm(
             envs, threshold_n, recover=recover, pushes=pushes, backups=backups, jerk_n_per_kg=jerk_n_per_kg
         )
     name = "unshielded" if threshold_n is None else "shielded"
-    return play_vector(envs, vector(policy, envs, stochastic_seed), seeds, f"fast {name} {pendulum} {policy}", progress)
+    desc = f"fast {name} {pendulum} {policy}"
+    return play_vector(envs, vector(policy, envs, stochastic_seed), seeds, desc, progress, trace)
 
 
 def shield_eval(

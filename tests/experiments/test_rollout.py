@@ -156,6 +156,26 @@ def test_a_trace_follows_the_episode_it_records(capsys):
     assert "--every" in capsys.readouterr().err
 
 
+def test_a_fast_env_trace_follows_its_first_seed():
+    """``shield-trace --fast``: the rows of the vector loop's first seed are its episode's
+    steps, its record is that of the same seed played alone (not always that of the seed
+    among others: the batched shield's predictions share their horizon and sample times
+    across the batch, results/shield/README.md), and the shielded rows count its
+    interventions."""
+    from crane_gym.experiments.shield import Job, fast_arm, shield_trace
+
+    trace = shield_trace(Job("single", "aggressive", (1.5, 2.5), 20.0, 5), fast=True, max_steps=120)
+    for arm in ("unshielded", "shielded"):
+        rows, record = trace[arm]["steps"], trace[arm]["record"]
+        assert [r["step"] for r in rows] == list(range(1, record["steps"] + 1))
+        assert rows[-1]["distance_m"] == pytest.approx(record["final_distance_m"], abs=1e-4)
+    on = trace["shielded"]["steps"]
+    assert sum(r["intervened"] for r in on) == trace["shielded"]["record"]["interventions"]
+    assert json.loads(json.dumps(trace)) == trace
+    alone = fast_arm("single", "aggressive", [5], (1.5, 2.5), 20.0, num_envs=1, progress=False, max_steps=120)
+    assert alone[0].as_dict(4) == trace["shielded"]["record"]
+
+
 def test_kept_deliveries_clear_of_the_buffer():
     from crane_gym.experiments.shield import kept_deliveries
 
