@@ -346,11 +346,12 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
     from crane_gym.cli import main
     from crane_gym.experiments import shield
     from crane_gym.experiments.rollout import Episode
+    from crane_gym.wrappers.shield import JERK_N_PER_KG
 
     def canned(
         pendulum, policy, seeds, payload_mass, threshold, recover, fast_envs, progress, pushes, backups, *sampling
     ):
-        assert sampling in ((), (None, None))  # not sampled, not truncated
+        assert sampling in ((), (None, None), (None, None, JERK_N_PER_KG))  # not sampled, not truncated, 45 N/kg
         assert fast_envs == 3
         ends = ("delivered", "bucking", "delivered") if threshold is None else ("delivered", "time_limit", "time_limit")
         return [Episode(s, end, 240, 10.0, 0.0, 5.0, 2.0) for s, end in zip(seeds, ends, strict=True)]
