@@ -91,8 +91,21 @@ def shield_trace(job: Job, fast: bool = False, max_steps: int | None = None) -> 
     for name, threshold in (("unshielded", None), ("shielded", job.threshold_n)):
         rows: list[dict[str, Any]] = []
         if fast:
-            shield = (job.recover, 1, False, job.pushes, job.backups, None, max_steps, job.jerk_n_per_kg)
-            (episode,) = fast_arm(job.pendulum, job.policy, [job.seed], job.payload_mass, threshold, *shield, rows)
+            (episode,) = fast_arm(
+                job.pendulum,
+                job.policy,
+                [job.seed],
+                job.payload_mass,
+                threshold,
+                recover=job.recover,
+                num_envs=1,
+                progress=False,
+                pushes=job.pushes,
+                backups=job.backups,
+                max_steps=max_steps,
+                jerk_n_per_kg=job.jerk_n_per_kg,
+                trace=rows,
+            )
         else:
             episode = run_episode(job._replace(threshold_n=threshold), rows, max_steps)
         out[name] = {"record": episode.as_dict(4), "steps": rows}
@@ -162,8 +175,8 @@ def fast_arm(
     """One episode per seed on the fast vector env (``MobileBoomCraneFastVecEnv``,
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
     :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
-    unshielded; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: its settings); ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s
-    (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
+    unshielded; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: its settings);
+    ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
     episode truncated after that many control steps (None: the env's time limit); ``trace``:
     the first seed's rows (:func:`~crane_gym.experiments.rollout.play_vector`)."""
     from crane_gym.envs.fast import DEFAULT_MAX_EPISODE_STEPS, MobileBoomCraneFastVecEnv
