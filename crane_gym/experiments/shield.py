@@ -176,8 +176,9 @@ def fast_arm(
     ``num_envs`` at a time, :func:`~crane_gym.experiments.rollout.play_vector`), through
     :class:`~crane_gym.wrappers.shield.VectorStabilityShield` at ``threshold_n`` (None:
     unshielded; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: its settings);
-    ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s (``stochastic_seed``: a model's actions sampled, as in training); ``max_steps``: each
-    episode truncated after that many control steps (None: the env's time limit); ``trace``:
+    ``policy`` one of :func:`crane_gym.experiments.policies.vector`'s (``stochastic_seed``:
+    a model's actions sampled, as in training); ``max_steps``: each episode truncated
+    after that many control steps (None: the env's time limit); ``trace``:
     the first seed's rows (:func:`~crane_gym.experiments.rollout.play_vector`)."""
     from crane_gym.envs.fast import DEFAULT_MAX_EPISODE_STEPS, MobileBoomCraneFastVecEnv
     from crane_gym.experiments.policies import vector
