@@ -91,8 +91,9 @@ def make_env(
 ) -> gym.Env:
     """The crane env for ``pendulum`` (``env_kwargs`` passed to it), shielded at
     ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: the
-    shield's recovery, its held pushes, its backups, its step limit's constant), with the residual wrapper on ``residual`` (a baseline name, or None for
-    plain PPO, correcting ``residual_actions`` in ``residual_phase``)."""
+    shield's recovery, its held pushes, its backups, its step limit's constant), with the
+    residual wrapper on ``residual`` (a baseline name, or None for plain PPO, correcting
+    ``residual_actions`` in ``residual_phase``)."""
     from crane_gym.wrappers import StabilityShield
 
     env = gym.make(env_id(pendulum), **(env_kwargs or {}))

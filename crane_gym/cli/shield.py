@@ -15,7 +15,7 @@ from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
 
 
-def _shield_settings(args: argparse.Namespace) -> dict[str, Any]:
+def _shield_flags(args: argparse.Namespace) -> dict[str, Any]:
     """The shield's settings of ``_add_shield_args``' flags, each checked (the defaults
     where a flag is not given): ``threshold_n``, ``recover``, ``pushes``, ``backups``,
     ``jerk_n_per_kg``."""
@@ -50,7 +50,7 @@ def cmd_shield_eval(args: argparse.Namespace) -> None:
     if args.max_steps is not None:
         at_least(args.max_steps, "--max-steps")
     mass = tuple(args.payload_mass) if args.payload_mass else None
-    shield = _shield_settings(args)
+    shield = _shield_flags(args)
     result = shield_eval(
         args.pendulum,
         args.policy,
@@ -82,7 +82,7 @@ def cmd_shield_trace(args: argparse.Namespace) -> None:
     mass = tuple(args.payload_mass) if args.payload_mass else None
     if mass is not None and not 0 < mass[0] <= mass[1]:
         raise UserError(f"--payload-mass: need 0 < LO <= HI, got {list(mass)}")
-    shield = _shield_settings(args)
+    shield = _shield_flags(args)
     job = Job(args.pendulum, args.policy, mass, seed=args.seed, **shield)
     result = shield_trace(job, args.fast, args.max_steps)
     emit(args, result, describe_trace(result, args.every))
@@ -197,7 +197,7 @@ def cmd_shield_calibrate(args: argparse.Namespace) -> None:
 
 
 def _add_shield_args(p: argparse.ArgumentParser) -> None:
-    """The episode's payloads and pendulum and the shield's settings (``_shield_settings``)."""
+    """The episode's payloads and pendulum and the shield's settings (``_shield_flags``)."""
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
     p.add_argument("--pendulum", choices=PENDULUMS, default="single")
     p.add_argument("--threshold", type=float, help="shield buffer [N] (default: the shield's, DEFAULT_THRESHOLD_N)")

@@ -206,8 +206,8 @@ def make(
     """The env for ``spec`` and a fresh policy for it (obs -> action): the PyBullet env of
     ``pendulum`` (None: the model's, else single) made with ``env_kwargs``, shielded at
     ``shield_n`` newtons (None: not; ``recover``, ``pushes``, ``backups``, ``jerk_n_per_kg``: with
-    the shield's recovery, its held pushes, those backups, that step limit's constant), and for a run directory the residual wrapper it was trained with.
-    The planners plan for
+    the shield's recovery, its held pushes, those backups, that step limit's constant), and
+    for a run directory the residual wrapper it was trained with. The planners plan for
     ``plan_crane`` (None: the env's crane, ``env_kwargs["crane"]``)."""
     from agents.envs import make_env
 

@@ -187,8 +187,8 @@ def play_vector(
     each env reset with the next seed (``options["reset_mask"]``) when its episode ends,
     so an episode depends on its seed alone (through ``VectorStabilityShield`` not always:
     the batched shield predicts every crane over the horizon and sample times of the whole
-    batch, so a long shielded episode may depend on its batch mates). ``policy`` maps the (N, obs) observations to
-    (N, 4) actions; ``policy.reset(mask, seeds)`` is called after each reset where the
+    batch, so a long shielded episode may depend on its batch mates). ``policy`` maps the
+    (N, obs) observations to (N, 4) actions; ``policy.reset(mask, seeds)`` is called after each reset where the
     policy has one (``seeds``: one per env, None where not reset). Returns the episodes in
     the order of ``seeds``. With ``trace``, the rows of the first seed's episode
     (:func:`trace_row`)."""
@@ -221,8 +221,7 @@ def play_vector(
             if trace is not None and current[0] == seeds[0] and active[0]:
                 first = {"distance": float(info["distance"][0])}
                 if "shield" in info:
-                    first["shield"] = {k: np.asarray(v)[0] for k, v in info["shield"].items()}
-                    first["shield"] = {k: v if v.ndim else v.item() for k, v in first["shield"].items()}
+                    first["shield"] = {k: np.asarray(v)[0].tolist() for k, v in info["shield"].items()}
                 trace.append(trace_row(int(steps[0]), first, float(now[0])))
             if "shield" in info:
                 flag = np.asarray(info["shield"]["infeasible"], dtype=bool)
