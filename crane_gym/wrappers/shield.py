@@ -547,8 +547,8 @@ class SafetyFilter:
     ) -> tuple[np.ndarray, ...]:
         """The rates when the backup takes over, after ``cmd`` (R, 4) (v, gamma, beta',
         alpha') held for ``hold`` (R,) [s] (default: one control step), the backup's
-        braking (R, 3) [SI] of base, slew and luff, and the time [s] from the end of the
-        first control step until the slowest row is at rest."""
+        braking (R, 3) [SI] of base, slew and luff, and the time (R,) [s] from the end of
+        the first control step until each row is at rest."""
         lim, dt = self.limits, self.dt
         h = np.full(len(cmd), dt) if hold is None else hold
         v1 = np.clip(s.v + cmd[:, 0] * h, -lim.speed_max, lim.speed_max)
@@ -559,22 +559,21 @@ class SafetyFilter:
         # a rate that one step of braking stops is stopped over that step (as braking_action does)
         brakes = np.maximum(np.minimum(brakes, np.abs(np.stack([v1, b1, a1], axis=1)) / dt), 1e-9)
         to_rest = h - dt + np.max(np.abs(np.stack([v1, b1, a1], axis=1)) / brakes, axis=1)
-        stop = float(np.max(to_rest, initial=0.0))
-        return v1, gamma1, b1, a1, brakes, stop
+        return v1, gamma1, b1, a1, brakes, to_rest
 
-    def _ring(self, s: ShieldState) -> float:
-        """How long [s] the rollout goes on after the slowest row is at rest: the slowest
-        swing period of the batch's payloads."""
-        w = self.modes(np.unique(s.payload_mass))[0]
-        return 2.0 * math.pi / float(w[:, 0].min())
+    def _ring(self, s: ShieldState) -> np.ndarray:
+        """How long [s] the rollout goes on after a crane is at rest, per row of ``s``:
+        the slowest swing period of its payload."""
+        mass, inverse = np.unique(s.payload_mass, return_inverse=True)
+        return (2.0 * math.pi / self.modes(mass)[0][:, 0])[inverse.reshape(-1)]
 
     def _rollout(
         self,
         s: ShieldState,
         cmd: np.ndarray,
         braking: np.ndarray,
-        ring: float,
-        stop: float | None = None,
+        ring: Any,
+        stop: Any = None,
         hold: np.ndarray | None = None,
         switches: np.ndarray | None = None,
     ) -> tuple[Drive, np.ndarray, np.ndarray]:
@@ -583,24 +582,31 @@ class SafetyFilter:
         braking toward rest at ``braking`` (R,) of the limits, steering held. Rows 0, 1:
         the kicks at the step's first instant and at the switch to the backup, the change
         of acceleration amplified by the tyre springs' overshoot (``kick_overshoot``);
-        rows 2..T: the end of the first step, then every ``STRIDE`` steps (and each
-        row's switch) until the slowest comes to rest (``stop`` [s] after the first step,
-        when given: the horizon of a larger batch) and ``ring`` seconds more; every row is
-        also sampled at each row's switch (``switches`` [control steps], when given: those
-        of a larger batch, each row's among them).
-        Returns the motion (T + 2, R), the sample times (T + 2, R) [s] and, per row, the
-        index among rows 2.. of its switch."""
+        rows 2..T: the end of the first step, then every ``STRIDE`` steps (and at the
+        switches) until ``stop`` [s] after the first step and ``ring`` [s] more (each a
+        number or one per row; ``stop`` by default when the slowest row is at rest: the
+        horizon of the crane whose plans these are); each row is sampled at its own switch
+        and at those of ``switches`` (R, K) [control steps] (default: every row's).
+        A row's samples are its own: where another row's reach further, or fall between
+        them, its last sample before is repeated (an interval of zero time, which leaves
+        the prediction as it is), so that a crane's plans are predicted alike in any
+        batch. Returns the motion (T + 2, R), the sample times (T + 2, R) [s] and, per row,
+        the index among rows 2.. of its switch."""
         lim, dt = self.limits, self.dt
         h = np.full(len(cmd), dt) if hold is None else hold
-        v1, gamma1, b1, a1, brakes, slowest = self._first_step(s, cmd, braking, h)
-        stop = slowest if stop is None else stop
-        # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
-        steps = np.arange(1, 2 + math.ceil((stop + ring) / dt) + STRIDE, STRIDE)
+        v1, gamma1, b1, a1, brakes, to_rest = self._first_step(s, cmd, braking, h)
+        stop = np.max(to_rest, initial=0.0) if stop is None else stop
         switch = np.rint(h / dt).astype(int)
-        steps = np.union1d(steps, switch if switches is None else switches)
-        t = np.concatenate(
-            [np.full((1, len(h)), dt), h[None], np.broadcast_to(dt * steps[:, None], (len(steps), len(h)))]
-        )
+        shared = np.unique(switch)[None] if switches is None else np.asarray(switches)  # (1 or R, K)
+        sampled = np.concatenate([switch[:, None], np.broadcast_to(shared, (len(h), shared.shape[1]))], axis=1)
+        # sample times: the two kicks, then the end of step 1, 1 + STRIDE, ... past rest + ring
+        ends = np.broadcast_to(2 + np.ceil((stop + ring) / dt).astype(int) + STRIDE, h.shape)  # as arange's end
+        strided = np.arange(1, int(ends.max()), STRIDE)
+        steps = np.union1d(strided, sampled)
+        own = np.isin(steps, strided)[:, None] & (steps[:, None] < ends[None])  # (U, R)
+        own[np.searchsorted(steps, sampled).reshape(-1), np.repeat(np.arange(len(h)), sampled.shape[1])] = True
+        last = np.maximum.accumulate(np.where(own, np.arange(len(steps))[:, None], 0), axis=0)
+        t = np.concatenate([np.full((1, len(h)), dt), h[None], dt * steps[last]])
         tb = np.maximum(t - h, 0.0)  # braking time so far
         held = t <= h + 1e-9  # the action's own steps
 
@@ -647,8 +653,8 @@ class SafetyFilter:
     def _swing(
         self, s: ShieldState, t: np.ndarray, a_tip: tuple[np.ndarray, np.ndarray]
     ) -> tuple[list[np.ndarray], np.ndarray]:
-        """Segment angles and rates of each row of ``s`` at the sample times ``t`` (T, 1)
-        under the tip acceleration (T, R) held over each interval up to a sample, solved
+        """Segment angles and rates of each row of ``s`` at the sample times ``t`` (T, R)
+        or (T, 1) under the tip acceleration (T, R) held over each interval up to a sample, solved
         exactly mode by mode: with Y = eta + i eta' / w, c_k = exp(-i w (t_k - t_(k-1))),
         C_k = exp(-i w t_k) and e_k the mode's equilibrium over interval k,
         Y_k = c_k Y_(k-1) + (1 - c_k) e_k, so Y_k = C_k (Y_0 + sum_(j<=k) (1 - c_j) e_j / C_j).
@@ -723,10 +729,10 @@ class SafetyFilter:
         switches: np.ndarray | None = None,
     ) -> Prediction:
         """The :class:`Prediction` of each row of ``s`` under its action ``cmd`` (R, 4) [SI]
-        and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``);
-        ``hold`` (R,) [s]: the switch time; ``switches``: the batch's (``_rollout``).
-        The horizon (``stop`` + ``_ring``) is the batch's longest: ``_predict`` batches
-        by crane."""
+        and backup ``braking`` (R,); ``stop``, ``ring``: the rollout's horizon (``_rollout``;
+        ``ring`` by default ``_ring``); ``hold`` (R,) [s]: the switch time; ``switches``:
+        the other switch times sampled (``_rollout``). ``_predict`` gives each row its
+        crane's horizon and switches."""
         p = self.params
         ring = self._ring(s) if ring is None else ring
         drive, t, switch = self._rollout(s, cmd, braking, ring, stop, hold, switches)
@@ -738,7 +744,7 @@ class SafetyFilter:
         tip = tuple(
             np.broadcast_to(c, drive.v.shape) for c in point_acceleration(drive, p.l_c, nominal.tip, vt, at, np, frame)
         )
-        regular, widest_free = self._swing(s, t[2:, :1], (tip[0][2:], tip[1][2:]))
+        regular, widest_free = self._swing(s, t[2:], (tip[0][2:], tip[1][2:]))
         # the kick rows: the swing at the step's start and at the switch
         cols = np.arange(len(switch))
         swing = [
@@ -961,29 +967,38 @@ class SafetyFilter:
         """:meth:`_predict_rows` of each crane's candidates (N, C, 4) under every backup,
         each field (N, C, backups); ``holds`` (N, C) or (C,): each candidate's switch time
         in control steps (default 1). Only the plans where ``mask`` (N, C, backups) is true are
-        predicted (the others: reserves -inf, swing +inf), over the horizon of all of
-        them, so a plan's prediction does not depend on the mask, and sampled at the
-        switch times of the plans where ``grid`` (default ``mask``; it must include
-        ``mask``) is true: the plans of one ``grid`` are predicted alike in calls with
-        different masks."""
+        predicted (the others: reserves -inf, swing +inf), each over its crane's horizon
+        (until the slowest of the crane's plans, predicted or not, is at rest, and its
+        payload's slowest swing period more), so a plan's prediction depends neither on
+        the mask nor on the other cranes of the batch, and sampled at the switch times of
+        its crane's plans where ``grid`` (default ``mask``; it must include ``mask``) is
+        true: the plans of one ``grid`` are predicted alike in calls with different
+        masks."""
         n, c, _ = candidates.shape
         k = len(self.fractions)
         rows = np.repeat(candidates.reshape(-1, 4), k, axis=0) * self.scale
         braking = np.tile(self.fractions, n * c)
         crane = np.repeat(np.arange(n), c * k)
         hold = self.dt * np.repeat(np.broadcast_to(1.0 if holds is None else holds, (n, c)).reshape(-1), k)
-        if mask is None:
-            out = self._predict_rows(s.take(crane), rows, braking, hold=hold)
-            return Prediction(*(x.reshape(n, c, k) for x in out))
-        stop, ring = self._first_step(s.take(crane), rows, braking, hold)[-1], self._ring(s)
-        sel = np.flatnonzero(np.asarray(mask).reshape(-1))
-        # the switch times of the grid's plans (None: the predicted plans' own, ``_rollout``'s)
-        switches = None
-        if grid is not None:
-            switches = np.unique(np.rint(hold[np.flatnonzero(np.asarray(grid).reshape(-1))] / self.dt).astype(int))
+        mask = np.ones((n, c, k), bool) if mask is None else np.asarray(mask)
+        grid = mask if grid is None else np.asarray(grid)
+        # each crane's horizon: until its slowest plan is at rest and its payload's slowest
+        # swing period more; its switch times: those of its plans in ``grid``
+        to_rest = self._first_step(s.take(crane), rows, braking, hold)[-1].reshape(n, c * k)
+        stop = np.repeat(np.max(to_rest, axis=1, initial=0.0), c * k)
+        ring = np.repeat(self._ring(s), c * k)
+        switch = np.rint(hold / self.dt).astype(int)
+        on_grid = grid.reshape(-1)
+        times = np.unique(switch[on_grid])
+        member = np.zeros((n, len(times)), bool)
+        member[crane[on_grid], np.searchsorted(times, switch[on_grid])] = True
+        switches = np.where(member[crane], times, switch[:, None])  # (rows, K): a non-member, the row's own
+        sel = np.flatnonzero(mask.reshape(-1))
         out = [np.full(n * c * k, np.inf if f == "swing" else -np.inf) for f in Prediction._fields]
         if sel.size:
-            part = self._predict_rows(s.take(crane[sel]), rows[sel], braking[sel], stop, ring, hold[sel], switches)
+            part = self._predict_rows(
+                s.take(crane[sel]), rows[sel], braking[sel], stop[sel], ring[sel], hold[sel], switches[sel]
+            )
             for full, x in zip(out, part, strict=True):
                 full[sel] = x
         return Prediction(*(x.reshape(n, c, k) for x in out))

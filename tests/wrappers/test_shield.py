@@ -706,39 +706,52 @@ def test_the_cone_bound_holds_for_any_swing_direction_and_phase():
                 assert bound > sampled - 10.0, (alpha, beta, amplitude, bound, sampled)
 
 
-@pytest.mark.parametrize("backups", [HALF_FULL, tuple(BACKUPS)], ids=["half_full", "all"])
-def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(backups):
-    """filter_batch over several cranes = filter on each; the fast vector env's shield
-    filters its envs as the single-crane filter does on the same states (with half and
-    full braking, and with all the backups: the default)."""
+@pytest.mark.parametrize(
+    ("env_id", "backups"),
+    [
+        ("MobileBoomCraneFast-v0", HALF_FULL),
+        ("MobileBoomCraneFast-v0", tuple(BACKUPS)),
+        ("MobileBoomCraneFastDoublePendulum-v0", tuple(BACKUPS)),
+    ],
+    ids=["half_full", "all", "double"],
+)
+def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(env_id, backups):
+    """filter_batch over several cranes = filter on each: each crane's plans are predicted
+    over its own horizon and switch times, whatever its batch mates (9 cranes: the tiered
+    search; payloads 0.2-2.5 kg, so the swing periods differ too); the fast vector env's
+    shield filters its envs as the single-crane filter does on the same states (with half
+    and full braking, and with all the backups: the default)."""
     from crane_gym.wrappers import SafetyFilter, VectorStabilityShield
 
+    n = 9
     envs = VectorStabilityShield(
-        gymnasium.make_vec(
-            "MobileBoomCraneFast-v0", num_envs=5, vectorization_mode="vector_entry_point", payload_mass_range=(1.5, 2.5)
-        ),
+        gymnasium.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", payload_mass_range=(0.2, 2.5)),
         backups=backups,
     )
     envs.reset(seed=7)
     rng = np.random.default_rng(0)
     for _ in range(15):
-        *_, info = envs.step(rng.uniform(-1, 1, (5, 4)))
-    state, actions = envs.state(), rng.uniform(-1, 1, (5, 4))
-    batch = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt, backups=backups)
+        *_, info = envs.step(rng.uniform(-1, 1, (n, 4)))
+    state, actions = envs.state(), rng.uniform(-1, 1, (n, 4))
+    params, limits, dt = envs.base.params, envs.base.limits, envs.base.dt
+    batch = SafetyFilter(params, limits, dt, backups=backups)
     executed, report = batch.filter_batch(state, actions)
-    for i in range(5):
-        one = SafetyFilter(envs.base.params, envs.base.limits, envs.base.dt, backups=backups)
+    assert not report["intervened"].all() and report["intervened"].any()  # both paths taken
+    for i in range(n):
+        one = SafetyFilter(params, limits, dt, backups=backups)
         e, r = one.filter_batch(state.take(np.array([i])), actions[i : i + 1])
         np.testing.assert_allclose(e[0], executed[i], atol=1e-9)
-        # the batch's horizon is its slowest crane's, sampled on the same grid: a superset
-        # of one crane's samples, so its worst reserve is at most that crane's alone (a
-        # longer brake, the quarter's, reaches past the min of some cranes: by 3e-5 N here)
-        one_reserve, batch_reserve = r["predicted_reserve_n"][0], report["predicted_reserve_n"][i]
-        assert batch_reserve <= one_reserve + 1e-9 and one_reserve - batch_reserve < 1e-3
-        if backups == HALF_FULL:  # here the horizons reach the same worst sample
-            assert one_reserve == pytest.approx(batch_reserve, abs=1e-6)
-        assert r["backup"][0] == report["backup"][i]
-    assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (5,)
+        assert r["predicted_reserve_n"][0] == pytest.approx(report["predicted_reserve_n"][i], abs=1e-9)
+        assert r["backup"][0] == report["backup"][i] and r["refused"][0] == report["refused"][i]
+    # every plan of each crane (every candidate of the search, unmasked), alone and in the batch
+    candidates = rng.uniform(-1, 1, (n, 6, 4))
+    holds = np.array([1, 1, 5, 9, 13, 3])
+    whole = batch._predict(state, candidates, holds=holds)
+    for i in range(n):
+        alone = batch._predict(state.take(np.array([i])), candidates[i : i + 1], holds=holds)
+        for x, y in zip(whole, alone, strict=True):
+            np.testing.assert_allclose(x[i], y[0], atol=1e-9, rtol=0.0)
+    assert set(info["shield"]) == set(report) and info["shield"]["intervened"].shape == (n,)
     with pytest.raises(ValueError, match="actions"):
         envs.step(np.zeros((4, 4)))
     with pytest.raises(TypeError, match="fast crane vector env"):
