@@ -185,9 +185,8 @@ def play_vector(
     """:func:`play` for a vector env without autoreset (the fast env,
     ``autoreset=False``, shielded or not): one episode per seed of ``seeds``, in order,
     each env reset with the next seed (``options["reset_mask"]``) when its episode ends,
-    so an episode depends on its seed alone (through ``VectorStabilityShield`` not always:
-    the batched shield predicts every crane over the horizon and sample times of the whole
-    batch, so a long shielded episode may depend on its batch mates). ``policy`` maps the
+    so an episode depends on its seed alone (through ``VectorStabilityShield`` too: it
+    predicts each crane over its own horizon and sample times). ``policy`` maps the
     (N, obs) observations to (N, 4) actions; ``policy.reset(mask, seeds)`` is called after each reset where the
     policy has one (``seeds``: one per env, None where not reset). Returns the episodes in
     the order of ``seeds``. With ``trace``, the rows of the first seed's episode

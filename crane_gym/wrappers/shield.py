@@ -71,8 +71,8 @@ candidates and backups, all in one set of numpy calls):
 * **Driven motion** (``_rollout``): the action's accelerations for one step (a push:
   to its switch), then the backup: base, slew and luff decelerating toward rest at a fraction of their limits
   (``backups``, by default a quarter, half and full: ``DEFAULT_BACKUPS``), steering held, sampled every ``STRIDE`` control steps
-  until all are at rest and one swing period longer (the slowest of the batch's
-  payloads; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
+  until all the crane's plans are at rest and one swing period longer (its payload's
+  slowest; the swing left rings on, undamped here). D'Alembert accelerations of cart, boom and boom tip from the
   rigid-body kinematics of ``dynamics.drive``.
 * **Kicks**: at the step's first instant and at the switch to the backup, the change of
   commanded acceleration is amplified by the overshoot of the crane's heave mode on its
@@ -106,8 +106,8 @@ Filtering, batched over cranes: first each proposal alone (the last action held 
 E, from its first instant only); a certified proposal within the step limit passes
 unchanged. Only for the others, the candidates, each under every backup in one batch
 (predicted only where the plan keeps the step limit, for the brakes, and everywhere for
-a crane with no plan to replay; over the horizon of the whole batch, so the mask does
-not change a prediction): the proposal
+a crane with no plan to replay; each over its crane's horizon, its slowest plan's, so
+neither the mask nor the crane's batch mates change a prediction): the proposal
 scaled by 0.75, 0.5, 0.25, it with each component zeroed, braking at half and at full
 limits, the zero action, and the proposal reached from the last action by steps of
 0.1, 0.25, 0.5, 1 and the allowed step. The nearest certified candidate (Euclidean,

@@ -370,3 +370,30 @@ def test_play_vector_gives_each_seed_its_episode_whatever_the_batch(shielded):
     assert all(r["final_distance_m"] > 0.0 for r in two)
     with pytest.raises(crane_gym.UserError, match="num_envs"):
         play_vector(MobileBoomCraneFastVecEnv(num_envs=3, autoreset=False), lambda o: np.zeros((3, 4)), [0, 1])
+
+
+def test_a_long_shielded_episode_is_the_same_in_any_batch():
+    """Through ``VectorStabilityShield`` a crane's plans are predicted over its own horizon
+    and switch times: 200 steps of the aggressive policy on the double pendulum, payloads
+    0.2-2.5 kg, give the same records in a batch of 3 as one at a time (with the batch's
+    horizon, 1 of these 3 was)."""
+    from crane_gym.envs.fast import MobileBoomCraneFastVecEnv
+    from crane_gym.experiments.policies import vector
+    from crane_gym.experiments.rollout import play_vector
+    from crane_gym.wrappers.shield import VectorStabilityShield
+
+    def records(num_envs):
+        envs = VectorStabilityShield(
+            MobileBoomCraneFastVecEnv(
+                num_envs=num_envs,
+                max_episode_steps=200,
+                autoreset=False,
+                payload_mass_range=(0.2, 2.5),
+                pendulum="double",
+            )
+        )
+        return [e.as_dict() for e in play_vector(envs, vector("aggressive", envs), range(7, 10), progress=False)]
+
+    together = records(3)
+    assert all(r["interventions"] > 0 for r in together)
+    assert together == records(1)
