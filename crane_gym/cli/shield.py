@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from crane_gym.cli.common import add_batch_args, at_least, batch_command, emit
+from crane_gym.cli.common import add_batch_args, at_least, batch_command, emit, footer
 from crane_gym.errors import UserError
 from crane_gym.fileio import write_text
 from crane_gym.params import PENDULUMS
@@ -153,9 +153,11 @@ def cmd_shield_cost(args: argparse.Namespace) -> None:
 
 def cmd_shield_safety(args: argparse.Namespace) -> None:
     from crane_gym.experiments import code_version
-    from crane_gym.experiments.shield import read_result, safety_count
+    from crane_gym.experiments.shield import plot_safety, read_result, safety_count
 
     result = safety_count([(path, read_result(path, "FILE.json")) for path in args.files], code_version)
+    if args.plot:
+        result["plot"] = str(plot_safety(result, args.plot, footer(args)))
     lines = [
         f"{r['file']} {r['cell']} (seeds {r['seeds']}): shielded {r['tipped_shielded']} of {r['episodes']} tipped, "
         f"unshielded {r['tipped_unshielded']}"
@@ -165,7 +167,8 @@ def cmd_shield_safety(args: argparse.Namespace) -> None:
         repeated = f" ({t['repeated']} repeated episodes counted once)" if t["repeated"] else ""
         lines.append(
             f"{pool}: {t['tipped_shielded']} of {t['episodes']} shielded episodes tipped, "
-            f"{t['tipped_unshielded']} of the same unshielded{repeated}"
+            f"{t['tipped_unshielded']} of the same unshielded{repeated}; "
+            f"{t['kept']} of {t['delivered_unshielded']} unshielded deliveries kept"
         )
     lines += [
         f"tipped shielded: {t['file']} {t['cell']} seed {t['seed']} at step {t['step']}" for t in result["tipped"]
@@ -315,6 +318,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "and docstrings together; each cell and seed once), and each shielded tip-over",
     )
     p.add_argument("files", nargs="+", metavar="FILE.json", help="shield_eval.json files (shield-eval-all)")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw the counts per cell (tip-overs, deliveries kept)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_shield_safety)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+import textwrap
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -753,9 +754,10 @@ def safety_count(
     None where unknown), commits of the same code version pool together, the pool naming
     them all. Each cell and seed counts once per pool: an episode that two files both hold
     (the same cell on overlapping seeds) is ``repeated``, not counted again. Returns
-    ``files`` (per file and cell: seeds, episodes, tip-overs per arm, its pool),
-    ``pools`` (per pool: episodes and tip-overs per arm, the cells, the commits) and
-    ``tipped`` (each shielded tip-over: file, cell, seed, step)."""
+    ``files`` (per file and cell: seeds, episodes, tip-overs per arm, the unshielded
+    deliveries and those of them ``kept``, delivered shielded too; its pool), ``pools``
+    (per pool: the same totals, the cells, the commits) and ``tipped`` (each shielded
+    tip-over: file, cell, seed, step)."""
     files: list[dict[str, Any]] = []
     pools: dict[tuple[str, str], dict[str, Any]] = {}
     tipped: list[dict[str, Any]] = []
@@ -770,25 +772,11 @@ def safety_count(
             pool = (_shield_of(data["config"]), ran_at if version is None else f"code {version}")
             totals = pools.setdefault(
                 pool,
-                {
-                    "episodes": 0,
-                    "tipped_shielded": 0,
-                    "tipped_unshielded": 0,
-                    "repeated": 0,
-                    "cells": [],
-                    "commits": [],
-                },
+                {**dict.fromkeys(_COUNTED, 0), "repeated": 0, "cells": [], "commits": []},
             )
             if ran_at not in totals["commits"]:
                 totals["commits"].append(ran_at)
-            row = {
-                "file": path,
-                "cell": name,
-                "pool": pool,
-                "episodes": 0,
-                "tipped_shielded": 0,
-                "tipped_unshielded": 0,
-            }
+            row = {"file": path, "cell": name, "pool": pool, **dict.fromkeys(_COUNTED, 0)}
             off = {(e.seed, e.model): e for e in _records(cell, "unshielded")}
             shielded = _records(cell, "shielded")
             for e in shielded:
@@ -801,12 +789,15 @@ def safety_count(
                 row["episodes"] += 1
                 row["tipped_shielded"] += _bucked(e)
                 row["tipped_unshielded"] += other is not None and _bucked(other)
+                delivered = other is not None and other.outcome == "delivered"
+                row["delivered_unshielded"] += delivered
+                row["kept"] += delivered and e.outcome == "delivered"
                 if _bucked(e):
                     tipped.append({"file": path, "cell": name, "seed": e.seed, "model": e.model, "step": e.steps})
             seeds = sorted({e.seed for e in shielded})
             row["seeds"] = f"{seeds[0]}-{seeds[-1]}" if seeds else "-"
             files.append(row)
-            for k in ("episodes", "tipped_shielded", "tipped_unshielded"):
+            for k in _COUNTED:
                 totals[k] += row[k]
             if name not in totals["cells"]:
                 totals["cells"].append(name)
@@ -814,6 +805,68 @@ def safety_count(
     for row in files:
         row["pool"] = names[row["pool"]]
     return {"files": files, "pools": {names[key]: t for key, t in pools.items()}, "tipped": tipped}
+
+
+#: What :func:`safety_count` adds up per file and cell, and per pool.
+_COUNTED = ("episodes", "tipped_shielded", "tipped_unshielded", "delivered_unshielded", "kept")
+
+
+def plot_safety(result: dict[str, Any], path: str | Path, command: str) -> Path:
+    """A :func:`safety_count` as a figure, one row per pool: per cell (over its files) the
+    episodes that tip over unshielded and shielded, and the share of the unshielded
+    deliveries the shielded runs keep (where there are any), with their counts."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pools = list(result["pools"])
+    cells = {pool: {} for pool in pools}
+    for row in result["files"]:
+        totals = cells[row["pool"]].setdefault(row["cell"], dict.fromkeys(_COUNTED, 0))
+        for k in _COUNTED:
+            totals[k] += row[k]
+    width = max(len(c) for c in cells.values())
+    fig, axes = plt.subplots(len(pools), 2, figsize=(1.1 * width + 6, 3.6 * len(pools) + 0.4), squeeze=False)
+    for (tips, kept), pool in zip(axes, pools, strict=True):
+        names = list(cells[pool])
+        x = np.arange(len(names))
+        for k, arm in enumerate(("unshielded", "shielded")):
+            counts = [cells[pool][n][f"tipped_{arm}"] for n in names]
+            share = [100.0 * c / max(cells[pool][n]["episodes"], 1) for c, n in zip(counts, names, strict=True)]
+            bars = tips.bar(x + (k - 0.5) * 0.4, share, 0.4, label=arm, color=("tab:red", "tab:green")[k])
+            tips.bar_label(bars, labels=[str(c) for c in counts], fontsize=7)
+        tips.set_xticks(x, [_short(n) for n in names], rotation=30, ha="right", fontsize=7)
+        tips.set_ylabel("episodes that tip over [%]")
+        tips.set_ylim(0, 110)
+        tips.legend(fontsize=7)
+        t = result["pools"][pool]
+        counted = f"tipped: {t['tipped_shielded']} of {t['episodes']} shielded, {t['tipped_unshielded']} of the same unshielded"
+        tips.set_title(textwrap.fill(pool.replace("`", ""), 70) + "\n" + counted, fontsize=7, loc="left")
+        delivering = [n for n in names if cells[pool][n]["delivered_unshielded"]]
+        share = [100.0 * cells[pool][n]["kept"] / cells[pool][n]["delivered_unshielded"] for n in delivering]
+        bars = kept.bar(np.arange(len(delivering)), share, 0.6, color="tab:blue")
+        kept.bar_label(
+            bars,
+            labels=[f"{cells[pool][n]['kept']}/{cells[pool][n]['delivered_unshielded']}" for n in delivering],
+            fontsize=7,
+        )
+        kept.set_xticks(
+            np.arange(len(delivering)), [_short(n) for n in delivering], rotation=30, ha="right", fontsize=7
+        )
+        kept.set_ylabel("unshielded deliveries kept [%]")
+        kept.set_ylim(0, 110)
+        kept.set_title("deliveries kept shielded, same seeds", fontsize=9)
+    fig.text(0.01, 0.005, command, fontsize=6, color="gray")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    save_figure(fig, path, 120)
+    plt.close(fig)
+    return Path(path)
+
+
+def _short(cell: str) -> str:
+    """A cell's name for a figure's axis: a model's path from ``results/models/`` on."""
+    return cell.replace("model:results/models/", "")
 
 
 def _pool_name(shield: str, commits: Sequence[str], by_code: bool) -> str:

@@ -394,14 +394,18 @@ def test_shield_compare_counts_the_deliveries_gained_and_lost_seed_by_seed(tmp_p
 
 def test_shield_safety_counts_each_cell_and_seed_once_and_names_each_tip_over(tmp_path, capsys):
     """``shield-safety``: tip-overs per arm over several shield_eval.json files, pooled by
-    the shield's settings and commit; a second file holding the same cell and seeds is
-    counted once; other backups pool apart; each shielded tip-over is named; a file that
-    is not a result is one line naming the argument."""
+    the shield's settings and commit, with the unshielded deliveries kept; a second file
+    holding the same cell and seeds is counted once; other backups pool apart; each
+    shielded tip-over is named; ``--plot`` draws it; a file that is not a result is one
+    line naming the argument."""
     from crane_gym.cli import main
     from crane_gym.experiments.rollout import Episode
 
     def result(path, backups, shielded_ends, seed=7):
-        unshielded = [Episode(seed + k, "bucking", 50, 2.0, 0.0, 0.0, 2.0) for k in range(len(shielded_ends))]
+        unshielded = [
+            Episode(seed + k, "delivered" if k == 0 else "bucking", 50, 2.0, 0.0, 0.0, 2.0)
+            for k in range(len(shielded_ends))
+        ]
         shielded = [Episode(seed + k, end, 60 + k, 2.5, 0.0, 1.0, 2.0) for k, end in enumerate(shielded_ends)]
         config = {"payload_mass": [1.5, 2.5], "threshold_n": 20.0, "fast_envs": None, "backups": backups}
         cells = {
@@ -420,17 +424,23 @@ def test_shield_safety_counts_each_cell_and_seed_once_and_names_each_tip_over(tm
     )  # seeds 7-9 again, and 10
     c = result(tmp_path / "c.json", ["brake_quarter", *half], ["delivered"])
     capsys.readouterr()
-    assert main(["shield-safety", a, b, c, "--json"]) == 0
+    assert main(["shield-safety", a, b, c, "--json", "--plot", str(tmp_path / "safety.png")]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert out["plot"] == str(tmp_path / "safety.png") and (tmp_path / "safety.png").stat().st_size > 0
     (p_half, p_quarter) = out["pools"]
     assert "backups brake_half, brake_full, at `abc1234`" in p_half and "brake_quarter" in p_quarter
     t = out["pools"][p_half]
-    assert (t["episodes"], t["tipped_shielded"], t["tipped_unshielded"], t["repeated"]) == (4, 1, 4, 3)
-    assert out["pools"][p_quarter]["episodes"] == 1 and out["pools"][p_quarter]["tipped_shielded"] == 0
+    assert (t["episodes"], t["tipped_shielded"], t["tipped_unshielded"], t["repeated"]) == (4, 1, 3, 3)
+    assert (t["delivered_unshielded"], t["kept"]) == (1, 1)
+    q = out["pools"][p_quarter]
+    assert (q["episodes"], q["tipped_shielded"], q["delivered_unshielded"], q["kept"]) == (1, 0, 1, 1)
     assert out["tipped"] == [{"file": a, "cell": "single/random", "seed": 8, "model": 0, "step": 61}]
     assert main(["shield-safety", a, b]) == 0
     text = capsys.readouterr().out
-    assert "1 of 4 shielded episodes tipped, 4 of the same unshielded (3 repeated episodes counted once)" in text
+    assert (
+        "1 of 4 shielded episodes tipped, 3 of the same unshielded (3 repeated episodes counted once); "
+        "1 of 1 unshielded deliveries kept"
+    ) in text
     assert "tipped shielded: " + a + " single/random seed 8 at step 61" in text
     (tmp_path / "x.json").write_text("[1]")
     assert main(["shield-safety", str(tmp_path / "x.json")]) == 2
