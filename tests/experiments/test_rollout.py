@@ -158,10 +158,9 @@ def test_a_trace_follows_the_episode_it_records(capsys):
 
 def test_a_fast_env_trace_follows_its_first_seed():
     """``shield-trace --fast``: the rows of the vector loop's first seed are its episode's
-    steps, its record is that of the same seed played alone (not always that of the seed
-    among others: the batched shield's predictions share their horizon and sample times
-    across the batch, results/shield/README.md), and the shielded rows count its
-    interventions."""
+    steps, its record is that of the same seed played alone (and, since each crane is
+    predicted over its own horizon, that of the seed among others), and the shielded rows
+    count its interventions."""
     from crane_gym.experiments.shield import Job, fast_arm, shield_trace
 
     trace = shield_trace(Job("single", "aggressive", (1.5, 2.5), 20.0, 5), fast=True, max_steps=120)
