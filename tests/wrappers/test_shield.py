@@ -753,7 +753,7 @@ def test_batched_filter_equals_one_by_one_and_the_vector_shield_agrees(env_id, b
         np.testing.assert_allclose(e[0], executed[i], atol=1e-9)
         assert r["predicted_reserve_n"][0] == pytest.approx(report["predicted_reserve_n"][i], abs=1e-9)
         assert r["backup"][0] == report["backup"][i] and r["refused"][0] == report["refused"][i]
-    # every plan of each crane (every candidate of the search, unmasked), alone and in the batch
+    # random plans of each crane (switch times of pushes among them), unmasked: alone = batched
     candidates = rng.uniform(-1, 1, (n, 6, 4))
     holds = np.array([1, 1, 5, 9, 13, 3])
     whole = batch._predict(state, candidates, holds=holds)
