@@ -199,6 +199,15 @@ def cmd_shield_calibrate(args: argparse.Namespace) -> None:
     emit(args, result, "\n".join(lines))
 
 
+def _add_policy_arg(p: argparse.ArgumentParser) -> None:
+    """``--policy``, as ``shield-eval`` and ``shield-trace`` take it."""
+    p.add_argument(
+        "--policy",
+        default="aggressive",
+        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
+    )
+
+
 def _add_shield_args(p: argparse.ArgumentParser) -> None:
     """The episode's payloads and pendulum and the shield's settings (``_shield_flags``)."""
     p.add_argument("--payload-mass", type=float, nargs=2, metavar=("LO", "HI"), help="payload mass range [kg]")
@@ -232,11 +241,7 @@ def _add_shield_args(p: argparse.ArgumentParser) -> None:
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("shield-eval", help="the same policy and seeds with and without the stability shield")
-    p.add_argument(
-        "--policy",
-        default="aggressive",
-        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
-    )
+    _add_policy_arg(p)
     p.add_argument("--episodes", type=int, default=20)
     _add_shield_args(p)
     p.add_argument("--seed", type=int, default=0, help="first episode seed")
@@ -263,11 +268,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="one episode step by step without and with the shield: where the shield passes or changes the "
         "proposal, why, and what it executes",
     )
-    p.add_argument(
-        "--policy",
-        default="aggressive",
-        help="random, aggressive, bang-coast-bang, zv, zv-half, zvd, or model:RUN_DIR|ZIP (trusted files only)",
-    )
+    _add_policy_arg(p)
     p.add_argument("--seed", type=int, default=0, help="the episode's seed")
     _add_shield_args(p)
     p.add_argument("--every", type=int, default=1, metavar="N", help="print every N-th step (and the last)")

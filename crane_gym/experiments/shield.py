@@ -830,16 +830,13 @@ def plot_safety(result: dict[str, Any], path: str | Path, command: str) -> Path:
     fig, axes = plt.subplots(len(pools), 2, figsize=(1.1 * width + 6, 3.6 * len(pools) + 0.4), squeeze=False)
     for (tips, kept), pool in zip(axes, pools, strict=True):
         names = list(cells[pool])
-        x = np.arange(len(names))
-        for k, arm in enumerate(("unshielded", "shielded")):
-            counts = [cells[pool][n][f"tipped_{arm}"] for n in names]
-            share = [100.0 * c / max(cells[pool][n]["episodes"], 1) for c, n in zip(counts, names, strict=True)]
-            bars = tips.bar(x + (k - 0.5) * 0.4, share, 0.4, label=arm, color=("tab:red", "tab:green")[k])
-            tips.bar_label(bars, labels=[str(c) for c in counts], fontsize=7)
-        tips.set_xticks(x, [_short(n) for n in names], rotation=30, ha="right", fontsize=7)
-        tips.set_ylabel("episodes that tip over [%]")
-        tips.set_ylim(0, 110)
-        tips.legend(fontsize=7)
+        counts = {arm: [cells[pool][n][f"tipped_{arm}"] for n in names] for arm in ("unshielded", "shielded")}
+        shares = {
+            arm: [100.0 * c / max(cells[pool][n]["episodes"], 1) for c, n in zip(count, names, strict=True)]
+            for arm, count in counts.items()
+        }
+        _tip_bars(tips, shares, {arm: [str(c) for c in count] for arm, count in counts.items()})
+        tips.set_xticks(np.arange(len(names)), [_short(n) for n in names], rotation=30, ha="right", fontsize=7)
         t = result["pools"][pool]
         counted = f"tipped: {t['tipped_shielded']} of {t['episodes']} shielded, {t['tipped_unshielded']} of the same unshielded"
         tips.set_title(textwrap.fill(pool.replace("`", ""), 70) + "\n" + counted, fontsize=7, loc="left")
@@ -862,6 +859,18 @@ def plot_safety(result: dict[str, Any], path: str | Path, command: str) -> Path:
     save_figure(fig, path, 120)
     plt.close(fig)
     return Path(path)
+
+
+def _tip_bars(ax: Any, rates: dict[str, list[float]], labels: dict[str, list[str]]) -> None:
+    """On ``ax``, per cell the share of episodes [%] that tip over unshielded and shielded
+    (``rates`` per arm), each bar labelled (``labels`` per arm); the x ticks are the caller's."""
+    x = np.arange(len(rates["unshielded"]))
+    for k, arm in enumerate(("unshielded", "shielded")):
+        bars = ax.bar(x + (k - 0.5) * 0.38, rates[arm], 0.38, label=arm, color=("tab:red", "tab:green")[k])
+        ax.bar_label(bars, labels=labels[arm], fontsize=8)
+    ax.set_ylabel("episodes that tip over [%]")
+    ax.set_ylim(0, 110)
+    ax.legend()
 
 
 def _short(cell: str) -> str:
@@ -917,16 +926,10 @@ def _plot(cells: dict[str, Any], path: Path, command: str) -> None:
     import matplotlib.pyplot as plt
 
     names = list(cells)
-    x = np.arange(len(names))
     fig, ax = plt.subplots(figsize=(1.8 * len(names) + 2, 3.6))
-    for k, arm in enumerate(("unshielded", "shielded")):
-        rate = [100.0 * cells[n][arm]["bucking_rate"] for n in names]
-        bars = ax.bar(x + (k - 0.5) * 0.38, rate, 0.38, label=arm, color=("tab:red", "tab:green")[k])
-        ax.bar_label(bars, fmt="%.0f%%", fontsize=8)
-    ax.set_xticks(x, names)
-    ax.set_ylabel("episodes that tip over [%]")
-    ax.set_ylim(0, 110)
-    ax.legend()
+    rates = {arm: [100.0 * cells[n][arm]["bucking_rate"] for n in names] for arm in ("unshielded", "shielded")}
+    _tip_bars(ax, rates, {arm: [f"{r:.0f}%" for r in rate] for arm, rate in rates.items()})
+    ax.set_xticks(np.arange(len(names)), names)
     ax.set_title("Stability shield: tip-overs on the same seeds", fontsize=10)
     fig.text(0.01, 0.01, command, fontsize=6, color="gray")
     fig.tight_layout(rect=(0, 0.04, 1, 1))
